@@ -1,0 +1,41 @@
+cmake_minimum_required(VERSION 3.0.2)
+project(uav_explorer)
+
+find_package(catkin REQUIRED COMPONENTS
+  message_generation
+  std_msgs
+  geometry_msgs
+  nav_msgs
+)
+
+catkin_python_setup()
+
+add_message_files(FILES
+  Processed.msg
+  RegionGrid.msg
+  Coverage.msg
+  Collision.msg
+)
+add_service_files(FILES
+  SaveMap.srv
+  BoundingBoxQuery.srv
+  PlanPath.srv
+)
+generate_messages(DEPENDENCIES std_msgs geometry_msgs nav_msgs)
+
+catkin_package(CATKIN_DEPENDS message_runtime std_msgs geometry_msgs nav_msgs)
+
+file(GLOB UAV_EXPLORER_SCRIPTS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} scripts/*)
+catkin_install_python(PROGRAMS ${UAV_EXPLORER_SCRIPTS}
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+install(DIRECTORY launch config rviz urdf
+  DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  file(GLOB UAV_EXPLORER_ROSTESTS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} test/rostest/*.test)
+  foreach(T ${UAV_EXPLORER_ROSTESTS})
+    add_rostest(${T})
+  endforeach()
+endif()

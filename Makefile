@@ -1,0 +1,71 @@
+# uav_explorer — the commands a user types (DESIGN.md §0). Everything runs `setup` first, which is
+# idempotent: Debian packages, the virtual environment, the catkin workspace build.
+SHELL := /bin/bash
+.DEFAULT_GOAL := help
+TOP := $(abspath $(dir $(lastword $(MAKEFILE_LIST))))
+VENV := $(TOP)/.venv
+WS := $(TOP)/ws
+ENV := source $(TOP)/env.sh &&
+ARGS ?=
+
+.PHONY: help setup apt venv build demo test unit rostest run sweep bench clean
+
+help:
+	@echo "make demo   one full trial, headless (set-up first if needed)"
+	@echo "make test   every unit test and rostest (set-up first if needed)"
+	@echo "make setup  Debian packages, venv, catkin workspace (idempotent)"
+	@echo "make run ARGS='world:=... strategy:=... seed:=... duration:=... out:=...'"
+	@echo "make bench  the benchmarks under bench/"
+
+setup: apt venv build
+
+# Debian packages: only when one is missing (apt-get update once, then install).
+apt:
+	@missing=$$(dpkg-query -W -f='$${Package} $${Status}\n' $$(grep -v '^#' $(TOP)/deps/debian-packages.txt) 2>/dev/null \
+	    | awk '$$NF!="installed"{print $$1}'; \
+	  for p in $$(grep -v '^#' $(TOP)/deps/debian-packages.txt); do dpkg-query -W $$p >/dev/null 2>&1 || echo $$p; done); \
+	if [ -n "$$missing" ]; then \
+	  echo "setup: installing Debian packages: $$(echo $$missing | tr '\n' ' ')"; \
+	  export DEBIAN_FRONTEND=noninteractive; apt-get update -q && \
+	  apt-get install -y -q --no-install-recommends $$(grep -v '^#' $(TOP)/deps/debian-packages.txt); \
+	fi
+
+# The venv comes from Debian's interpreter (rospy lives there), with its site packages visible.
+$(VENV)/.requirements: $(TOP)/requirements.txt
+	@[ -x $(VENV)/bin/python ] || /usr/bin/python3 -m venv --system-site-packages $(VENV)
+	$(VENV)/bin/pip install -q --disable-pip-version-check -r $(TOP)/requirements.txt
+	@cp $(TOP)/requirements.txt $@
+
+venv: apt $(VENV)/.requirements
+
+# catkin workspace in an ignored folder; its src/ links to this checkout.
+build: venv
+	@mkdir -p $(WS)/src
+	@[ -L $(WS)/src/uav_explorer ] || ln -sfn $(TOP) $(WS)/src/uav_explorer
+	@cd $(WS) && catkin_make -DPYTHON_EXECUTABLE=$(VENV)/bin/python -DCATKIN_ENABLE_TESTING=ON \
+	    -DCMAKE_BUILD_TYPE=Release > $(WS)/build.log 2>&1 \
+	  || { tail -40 $(WS)/build.log; echo "setup: catkin_make failed (full log: ws/build.log)"; exit 1; }
+
+demo: setup
+	@$(ENV) python -m uav_explorer.tools.demo $(ARGS)
+
+test: setup
+	@$(ENV) bash $(TOP)/test/run_all.sh
+
+unit: setup
+	@$(ENV) python -m pytest -q $(TOP)/test/unit
+
+rostest: setup
+	@$(ENV) bash $(TOP)/test/run_all.sh --rostest-only
+
+run: setup
+	@$(ENV) roslaunch uav_explorer experiment.launch $(ARGS)
+
+sweep: setup
+	@$(ENV) rosrun uav_explorer sweep $(ARGS)
+
+bench: setup
+	@$(ENV) for b in $(TOP)/bench/*.py; do python $$b || exit 1; done
+
+clean:
+	rm -rf $(WS)
