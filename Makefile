@@ -4,7 +4,7 @@ SHELL := /bin/bash
 .DEFAULT_GOAL := help
 TOP := $(abspath $(dir $(lastword $(MAKEFILE_LIST))))
 VENV := $(TOP)/.venv
-WS := $(TOP)/ws
+WS := $(TOP)/.ws
 ENV := source $(TOP)/env.sh &&
 ARGS ?=
 
@@ -44,7 +44,7 @@ build: venv
 	@[ -L $(WS)/src/uav_explorer ] || ln -sfn $(TOP) $(WS)/src/uav_explorer
 	@cd $(WS) && catkin_make -DPYTHON_EXECUTABLE=$(VENV)/bin/python -DCATKIN_ENABLE_TESTING=ON \
 	    -DCMAKE_BUILD_TYPE=Release > $(WS)/build.log 2>&1 \
-	  || { tail -40 $(WS)/build.log; echo "setup: catkin_make failed (full log: ws/build.log)"; exit 1; }
+	  || { tail -40 $(WS)/build.log; echo "setup: catkin_make failed (full log: .ws/build.log)"; exit 1; }
 
 demo: setup
 	@$(ENV) python -m uav_explorer.tools.demo $(ARGS)
@@ -69,3 +69,5 @@ bench: setup
 
 clean:
 	rm -rf $(WS)
+# (The workspace folder starts with a dot: roslaunch's resource search skips dot-folders, so it does
+# not find every launch file again through the workspace's link back to this checkout.)

@@ -13,9 +13,6 @@
 
   <buildtool_depend>catkin</buildtool_depend>
   <build_depend>message_generation</build_depend>
-  <build_depend>std_msgs</build_depend>
-  <build_depend>geometry_msgs</build_depend>
-  <build_depend>nav_msgs</build_depend>
 
   <exec_depend>message_runtime</exec_depend>
   <depend>std_msgs</depend>

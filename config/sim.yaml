@@ -1,0 +1,25 @@
+# sim node (pybullet quadrotor + Hokuyo UTM-30LX, as hector_quadrotor). Loaded inside <node>.
+physics_rate: 200.0          # [Hz]
+state_rate: 100.0            # [Hz] ground_truth/state and /tf
+sync_period: 0.05            # [s] lock-step sync points (a multiple of the scan and state periods)
+world_frame: world
+base_frame: base_link
+laser_frame: laser0_frame
+laser:
+  rate: 40.0                 # [Hz]
+  beams: 1081
+  angle_min: -2.3562         # [rad]
+  angle_max: 2.3562
+  range_min: 0.2             # [m]
+  range_max: 30.0
+  noise_stddev: 0.004        # [m] Gaussian, seeded by ~seed
+flight:
+  max_xy: 2.0                # [m/s] horizontal command limit
+  max_z: 1.0                 # [m/s]
+  max_yaw_rate: 1.5          # [rad/s]
+  max_accel: 4.0             # [m/s^2]
+  max_tilt: 0.5              # [rad]
+  velocity_gain: 4.0         # [1/s]
+  position_gain: 1.5         # [1/s] hover hold after the timeout
+  attitude_frequency: 25.0   # [rad/s]
+  timeout: 0.5               # [s] without cmd_vel -> hover in place

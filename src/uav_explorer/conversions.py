@@ -1,0 +1,148 @@
+"""The one boundary between ROS messages and numpy (STYLE.md rule 3). Needs no master.
+
+PointCloud2 ↔ (N, 3) arrays go through np.frombuffer / tobytes, never per-point loops.
+Stamps travel as integer nanoseconds so the lock-step comparisons are exact.
+"""
+import numpy as np
+import rospy
+from geometry_msgs.msg import Point, Pose, PoseStamped, Quaternion, Transform, TransformStamped, Vector3
+from nav_msgs.msg import Odometry, Path
+from sensor_msgs.msg import LaserScan, PointCloud2, PointField
+from std_msgs.msg import Header
+
+from uav_explorer import geometry
+
+#: The cloud laser_to_cloud publishes: x, y, z in the map frame, and `ret` = 1 for a beam that
+#: returned (a hit) or 0 for one that did not (the point is then the beam's far end at range_max,
+#: a direction along which mapping clears free space).
+CLOUD_FIELDS = [PointField('x', 0, PointField.FLOAT32, 1), PointField('y', 4, PointField.FLOAT32, 1),
+                PointField('z', 8, PointField.FLOAT32, 1), PointField('ret', 12, PointField.FLOAT32, 1)]
+_DTYPES = {PointField.INT8: 'i1', PointField.UINT8: 'u1', PointField.INT16: 'i2', PointField.UINT16: 'u2',
+           PointField.INT32: 'i4', PointField.UINT32: 'u4', PointField.FLOAT32: 'f4', PointField.FLOAT64: 'f8'}
+
+
+def stamp_ns(stamp):
+    """int: a rospy.Time as nanoseconds."""
+    return stamp.secs * 1000000000 + stamp.nsecs
+
+
+def to_stamp(ns):
+    """rospy.Time from nanoseconds (exact)."""
+    return rospy.Time(int(ns) // 1000000000, int(ns) % 1000000000)
+
+
+def header(ns, frame_id):
+    return Header(stamp=to_stamp(ns), frame_id=frame_id)
+
+
+def matrix_to_transform(t):
+    """geometry_msgs/Transform of a (4, 4) array."""
+    q = geometry.matrix_to_quaternion(t[:3, :3])
+    return Transform(translation=Vector3(*t[:3, 3]), rotation=Quaternion(*q))
+
+
+def transform_to_matrix(tf):
+    """(4, 4) array of a geometry_msgs/Transform or TransformStamped."""
+    if isinstance(tf, TransformStamped):
+        tf = tf.transform
+    r, p = tf.rotation, tf.translation
+    return geometry.transform((p.x, p.y, p.z), (r.x, r.y, r.z, r.w))
+
+
+def transform_stamped(t, ns, parent, child):
+    return TransformStamped(header=header(ns, parent), child_frame_id=child, transform=matrix_to_transform(t))
+
+
+def pose_msg(position, quaternion=(0, 0, 0, 1)):
+    return Pose(position=Point(*position), orientation=Quaternion(*quaternion))
+
+
+def odometry(ns, position, quaternion, linear, angular, frame_id='world', child_frame_id='base_link'):
+    """nav_msgs/Odometry; the twist is expressed in child_frame_id as the message defines.
+
+    Args:
+        linear, angular (np.ndarray): (3,) world-frame velocities [m/s], [rad/s].
+    """
+    r = geometry.quaternion_to_matrix(quaternion)
+    msg = Odometry(header=header(ns, frame_id), child_frame_id=child_frame_id)
+    msg.pose.pose = pose_msg(position, quaternion)
+    msg.twist.twist.linear = Vector3(*(r.T @ linear))
+    msg.twist.twist.angular = Vector3(*(r.T @ angular))
+    return msg
+
+
+def odometry_position(msg):
+    """(3,) position [m] of a nav_msgs/Odometry."""
+    p = msg.pose.pose.position
+    return np.array([p.x, p.y, p.z])
+
+
+def odometry_yaw(msg):
+    q = msg.pose.pose.orientation
+    return float(geometry.yaw_of((q.x, q.y, q.z, q.w)))
+
+
+def laser_scan(ns, frame_id, ranges, angle_min, angle_increment, range_min, range_max, scan_time):
+    """sensor_msgs/LaserScan of one sweep taken at a single instant (time_increment 0)."""
+    return LaserScan(header=header(ns, frame_id), angle_min=angle_min,
+                     angle_max=angle_min + angle_increment * (len(ranges) - 1), angle_increment=angle_increment,
+                     time_increment=0.0, scan_time=scan_time, range_min=range_min, range_max=range_max,
+                     ranges=np.asarray(ranges, dtype=np.float32).tolist(), intensities=[])
+
+
+def scan_ranges(msg):
+    """(n,) float64 ranges of a LaserScan."""
+    return np.asarray(msg.ranges, dtype=np.float64)
+
+
+def cloud(ns, frame_id, points, returned):
+    """PointCloud2 with CLOUD_FIELDS.
+
+    Args:
+        points (np.ndarray): (N, 3) [m].
+        returned (np.ndarray): (N,) bool, True for hits.
+    """
+    data = np.empty((len(points), 4), dtype='<f4')
+    data[:, :3] = points
+    data[:, 3] = returned
+    return PointCloud2(header=header(ns, frame_id), height=1, width=len(points), fields=CLOUD_FIELDS,
+                       is_bigendian=False, point_step=16, row_step=16 * len(points), data=data.tobytes(),
+                       is_dense=True)
+
+
+def cloud_arrays(msg):
+    """Points of a PointCloud2 with x, y, z (any layout) and, if present, the `ret` field.
+
+    Returns:
+        (points (N, 3) float64, returned (N,) bool): returned is all True without a `ret` field
+        (an ordinary cloud of hits, as a real octomap_server would get).
+
+    Raises:
+        ValueError: no x/y/z float fields, or a data size that does not match the header.
+    """
+    n = msg.width * msg.height
+    if len(msg.data) < n * msg.point_step:
+        raise ValueError('cloud data holds %d bytes, its header promises %d' % (len(msg.data), n * msg.point_step))
+    fields = {f.name: f for f in msg.fields}
+    if not all(k in fields for k in 'xyz'):
+        raise ValueError('cloud has no x, y, z fields (has %s)' % ', '.join(sorted(fields)))
+    order = '>' if msg.is_bigendian else '<'
+    names = [k for k in ('x', 'y', 'z', 'ret') if k in fields]
+    dtype = np.dtype({'names': names, 'formats': [order + _DTYPES[fields[k].datatype] for k in names],
+                      'offsets': [fields[k].offset for k in names], 'itemsize': msg.point_step})
+    rows = np.frombuffer(msg.data, dtype=dtype, count=n)
+    points = np.stack([rows['x'], rows['y'], rows['z']], axis=1).astype(np.float64)
+    returned = rows['ret'] > 0.5 if 'ret' in names else np.ones(n, dtype=bool)
+    return points, returned
+
+
+def path(ns, frame_id, points, quaternion=(0, 0, 0, 1)):
+    """nav_msgs/Path through (N, 3) points [m]."""
+    h = header(ns, frame_id)
+    return Path(header=h, poses=[PoseStamped(header=h, pose=pose_msg(p, quaternion)) for p in points])
+
+
+def path_points(msg):
+    """(N, 3) points of a nav_msgs/Path."""
+    return np.array([[p.pose.position.x, p.pose.position.y, p.pose.position.z] for p in msg.poses],
+                    dtype=np.float64).reshape(-1, 3)

@@ -1,0 +1,56 @@
+"""2-D LIDAR geometry: beam angles, polar to Cartesian, sorting ranges into hits and no-returns.
+
+ROS-free. Angles follow the sensor_msgs/LaserScan convention θ_i = angle_min + i·angle_increment,
+counter-clockwise about the laser frame's z axis from its x axis. (The paper's θ = π − (…) flips x
+and the seed code used 180 for π and read every beam as ranges[0]: DESIGN.md §8.)
+"""
+import numpy as np
+
+#: hector_quadrotor's Hokuyo UTM-30LX.
+UTM30LX = dict(rate=40.0, beams=1081, angle_min=-2.3562, angle_max=2.3562, range_min=0.2, range_max=30.0,
+               noise_stddev=0.004)
+
+
+def beam_angles(angle_min, angle_increment, n):
+    """Returns: np.ndarray (n,) the beam angles [rad]."""
+    return angle_min + angle_increment * np.arange(n, dtype=np.float64)
+
+
+def beam_directions(angle_min, angle_increment, n):
+    """Returns: np.ndarray (n, 3) unit beam directions in the laser frame (z = 0)."""
+    a = beam_angles(angle_min, angle_increment, n)
+    return np.stack([np.cos(a), np.sin(a), np.zeros_like(a)], axis=1)
+
+
+def classify(ranges, range_min, range_max):
+    """Sorts ranges the way mapping uses them (REP 117).
+
+    Args:
+        ranges (np.ndarray): (n,) [m].
+        range_min, range_max (float): [m].
+
+    Returns:
+        (hit (n,) bool, no_return (n,) bool, invalid (n,) bool): a finite range in
+        [range_min, range_max] is a hit; +inf or a finite range above range_max is a beam that
+        met nothing (it clears free space); NaN, -inf, negative or below range_min is invalid
+        and skipped.
+    """
+    r = np.asarray(ranges, dtype=np.float64)
+    with np.errstate(invalid='ignore'):
+        hit = np.isfinite(r) & (r >= range_min) & (r <= range_max)
+        no_return = (r == np.inf) | (np.isfinite(r) & (r > range_max))
+    return hit, no_return, ~(hit | no_return)
+
+
+def polar_to_cartesian(ranges, angle_min, angle_increment):
+    """Laser-frame points of the beams.
+
+    Args:
+        ranges (np.ndarray): (n,) [m]; must be finite where the result is used.
+        angle_min, angle_increment (float): [rad].
+
+    Returns:
+        np.ndarray: (n, 3) [m] in the laser frame, z = 0.
+    """
+    r = np.asarray(ranges, dtype=np.float64)
+    return beam_directions(angle_min, angle_increment, len(r)) * r[:, None]

@@ -1,0 +1,82 @@
+"""The lock-step barrier (DESIGN.md §6): the simulator never runs ahead of its consumers.
+
+ROS-free. Each node listed in the sim's ~wait_for acknowledges on `processed` (uav_explorer/Processed)
+the newest sim-time input it has completely handled. At every sync point t the sim waits until,
+for every listed node n:
+
+1. n.stamp >= t — it has handled everything up to t (scans, clouds, grids or states);
+2. if n.upstream is set: n.consumed >= ack[n.upstream].produced — it has seen the newest message
+   its upstream node published (the plan, say), so a message that raced its sender's ack on another
+   connection is never missed;
+3. the sim has received at least n.commands messages on cmd_vel, so the command computed for t
+   is the one applied after t.
+
+Because each node handles its inputs in order and the sim only moves on when all of this holds,
+the same world, strategy and seed give the same trajectory however fast or loaded the machine is.
+"""
+
+
+class Ack:
+    """One node's newest acknowledgement (stamps in integer nanoseconds)."""
+
+    __slots__ = ('stamp', 'produced', 'upstream', 'consumed', 'commands')
+
+    def __init__(self, stamp=0, produced=0, upstream='', consumed=0, commands=0):
+        self.stamp, self.produced, self.upstream = stamp, produced, upstream
+        self.consumed, self.commands = consumed, commands
+
+
+class Barrier:
+    """Tracks the acknowledgements of the nodes the sim waits for.
+
+    Args:
+        nodes (iterable of str): node names (as they sign their acks).
+    """
+
+    def __init__(self, nodes):
+        self.acks = {n: None for n in nodes}
+
+    @property
+    def nodes(self):
+        return list(self.acks)
+
+    def update(self, node, ack):
+        """Records an ack; ignores nodes that are not waited for. Acks never move backwards."""
+        if node not in self.acks:
+            return False
+        old = self.acks[node]
+        if old is not None:
+            ack.stamp = max(ack.stamp, old.stamp)
+            ack.produced = max(ack.produced, old.produced)
+            ack.consumed = max(ack.consumed, old.consumed)
+            ack.commands = max(ack.commands, old.commands)
+        self.acks[node] = ack
+        return True
+
+    def missing(self):
+        """list of str: nodes that have not announced themselves yet."""
+        return [n for n, a in self.acks.items() if a is None]
+
+    def blocking(self, t, commands_received):
+        """The nodes that keep the sim from passing sync point t.
+
+        Args:
+            t (int): sync time [ns].
+            commands_received (int): cmd_vel messages the sim has received so far.
+
+        Returns:
+            list of (node, reason) — empty when the sim may go on.
+        """
+        out = []
+        for n, a in self.acks.items():
+            if a is None:
+                out.append((n, 'not ready'))
+            elif a.stamp < t:
+                out.append((n, 'has handled up to %.3f s' % (a.stamp * 1e-9)))
+            elif a.upstream:
+                up = self.acks.get(a.upstream)
+                if up is not None and a.consumed < up.produced:
+                    out.append((n, 'has not yet seen %s\'s output of %.3f s' % (a.upstream, up.produced * 1e-9)))
+            if a is not None and commands_received < a.commands:
+                out.append((n, 'sent %d commands, %d arrived' % (a.commands, commands_received)))
+        return out

@@ -1,0 +1,97 @@
+"""Plumbing the node wrappers share: lock-step acknowledgements, the world parameter, exits."""
+import sys
+import threading
+import time
+
+import rospy
+
+from uav_explorer import conversions, world as world_mod
+from uav_explorer.msg import Processed
+
+
+class Acknowledger:
+    """Publishes this node's lock-step acknowledgements on `processed` (see uav_explorer.lockstep).
+
+    Until the sim's clock starts, it re-announces "ready" (stamp 0) every 0.2 s of wall time once
+    every subscriber in `inputs` is connected, because the sim may subscribe after the first one.
+
+    Args:
+        inputs (list of rospy.Subscriber): what must be connected before this node is ready.
+        upstream (str): the lock-stepped node whose output this node consumes ('' if none).
+        enabled (bool): False (the ~lockstep param) publishes nothing — the node then runs free.
+    """
+
+    def __init__(self, inputs, upstream='', enabled=True):
+        self.name = rospy.get_name().rsplit('/', 1)[-1]
+        self.inputs, self.upstream, self.enabled = inputs, upstream, enabled
+        self.pub = rospy.Publisher('processed', Processed, queue_size=None, tcp_nodelay=True)
+        self.msg = Processed(node=self.name, upstream=upstream)
+        self._started = False
+        self._lock = threading.Lock()
+        if enabled:
+            threading.Thread(target=self._announce, daemon=True).start()
+
+    def _announce(self):
+        while not rospy.is_shutdown() and not self._started:
+            if all(s.get_num_connections() > 0 for s in self.inputs):
+                with self._lock:
+                    if not self._started:
+                        self.pub.publish(self.msg)
+            if rospy.get_time() > 0:
+                self._started = True
+            time.sleep(0.2)
+
+    def ack(self, stamp_ns=None, produced_ns=None, consumed_ns=None, commands=None):
+        """Acknowledges; fields left None keep their previous value."""
+        if not self.enabled:
+            return
+        with self._lock:
+            self._started = True
+            m = self.msg
+            if stamp_ns is not None:
+                m.stamp = conversions.to_stamp(stamp_ns)
+            if produced_ns is not None:
+                m.produced = conversions.to_stamp(produced_ns)
+            if consumed_ns is not None:
+                m.consumed = conversions.to_stamp(consumed_ns)
+            if commands is not None:
+                m.commands = commands
+            self.pub.publish(m)
+
+
+def load_world_or_exit(param='~world', default='single_target'):
+    """The World named by a parameter; on a bad file, one clear fatal message and exit code 2."""
+    name = rospy.get_param(param, default)
+    try:
+        return world_mod.load_world(name)
+    except world_mod.WorldError as e:
+        fatal('world: %s' % e)
+
+
+def fatal(message, code=2):
+    """Logs a fatal message (also on stderr, which roslaunch shows) and exits the process."""
+    rospy.logfatal(message)
+    sys.stderr.write('%s: %s\n' % (rospy.get_name(), message))
+    sys.stderr.flush()
+    rospy.signal_shutdown(message)
+    sys.exit(code)
+
+
+def lookup_transform(buffer, target, source, stamp, timeout):
+    """tf2 lookup at `stamp`, waiting up to `timeout` seconds of WALL time.
+
+    tf2_ros.Buffer's own timeout sleeps on ROS time, which stands still while the lock-stepped
+    sim waits for this very node: it would never return. This polls the buffer instead.
+
+    Returns:
+        geometry_msgs/TransformStamped.
+
+    Raises:
+        tf2_ros.TransformException (Lookup/Connectivity/Extrapolation) after the timeout.
+    """
+    deadline = time.monotonic() + timeout
+    while True:
+        ok = buffer.can_transform_core(target, source, stamp)[0]
+        if ok or time.monotonic() >= deadline or rospy.is_shutdown():
+            return buffer.lookup_transform_core(target, source, stamp)
+        time.sleep(0.0005)

@@ -1,0 +1,98 @@
+"""The `laser_to_cloud` node: LaserScan → world-frame PointCloud2 through tf2 at the scan's stamp."""
+import numpy as np
+import rospy
+import tf2_ros
+from sensor_msgs.msg import LaserScan, PointCloud2
+
+from uav_explorer import conversions, geometry, lidar
+from uav_explorer.nodes.common import Acknowledger, lookup_transform
+
+
+class LaserToCloud:
+    """Converts each scan to a cloud in the map frame (vectorised; no per-beam loop).
+
+    Each beam is θ_i = angle_min + i·angle_increment in the laser frame (the LaserScan convention,
+    not the paper's π − θ), placed at its range, then moved to the map frame by the tf2 transform
+    map ← scan frame looked up at the scan's own stamp. The cloud carries what mapping needs for
+    free space: the field `ret` is 1 for a hit and 0 for a beam that met nothing (+inf, or beyond
+    range_max), whose point is then the beam's far end at range_max — so a consumer clears free
+    space along it. The sensor origin is the scan frame's origin at the stamp, which consumers
+    look up with tf2 as octomap_server does.
+
+    ROS Parameters:
+        ~frame_id (str): the cloud's frame ('world').
+        ~tf_timeout (float): [s] wall time to wait for the transform of a scan (0.5); a scan whose
+            transform never comes is skipped and counted, never a crash.
+        ~lockstep (bool): acknowledge each scan on `processed` for the sim's back-pressure (true).
+
+    Subscribed Topics:
+        scan (sensor_msgs/LaserScan).
+
+    Published Topics:
+        cloud (sensor_msgs/PointCloud2): fields x, y, z, ret (float32), in ~frame_id.
+        processed (uav_explorer/Processed): lock-step acks.
+
+    Counters (logged, throttled): `skipped_scans` (no transform, empty or malformed) and
+    `invalid_beams` (NaN, -inf, negative or below range_min).
+    """
+
+    def __init__(self):
+        self.frame_id = rospy.get_param('~frame_id', 'world')
+        self.tf_timeout = float(rospy.get_param('~tf_timeout', 0.5))
+        self.buffer = tf2_ros.Buffer(cache_time=rospy.Duration(30.0))
+        self.listener = tf2_ros.TransformListener(self.buffer)
+        self.pub = rospy.Publisher('cloud', PointCloud2, queue_size=None, tcp_nodelay=True)
+        self.sub = rospy.Subscriber('scan', LaserScan, self.on_scan, queue_size=None, tcp_nodelay=True,
+                                    buff_size=2 ** 20)
+        self.ack = Acknowledger([self.sub], enabled=bool(rospy.get_param('~lockstep', True)))
+        self.skipped_scans = 0
+        self.invalid_beams = 0
+        self._directions = {}
+
+    def on_scan(self, msg):
+        ns = conversions.stamp_ns(msg.header.stamp)
+        try:
+            cloud = self.convert(msg)
+            if cloud is not None:
+                self.pub.publish(cloud)
+        finally:
+            self.ack.ack(ns)
+
+    def directions(self, msg):
+        key = (msg.angle_min, msg.angle_increment, len(msg.ranges))
+        if key not in self._directions:
+            self._directions = {key: lidar.beam_directions(*key)}
+        return self._directions[key]
+
+    def convert(self, msg):
+        """Returns: the cloud of one scan, or None if it must be skipped."""
+        ranges = conversions.scan_ranges(msg)
+        if len(ranges) == 0 or not np.isfinite(msg.angle_increment) or msg.range_max <= 0:
+            return self.skip(msg, 'empty or malformed scan')
+        try:
+            tf = lookup_transform(self.buffer, self.frame_id, msg.header.frame_id, msg.header.stamp, self.tf_timeout)
+        except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException) as e:
+            return self.skip(msg, 'no transform %s <- %s at %.3f s: %s' % (
+                self.frame_id, msg.header.frame_id, msg.header.stamp.to_sec(), e))
+        hit, no_return, invalid = lidar.classify(ranges, msg.range_min, msg.range_max)
+        if invalid.any():
+            self.invalid_beams += int(invalid.sum())
+            rospy.logwarn_throttle(10.0, 'laser_to_cloud: %d invalid beams skipped so far (NaN, -inf, < range_min)'
+                                   % self.invalid_beams)
+        keep = hit | no_return
+        r = np.where(hit, ranges, msg.range_max)[keep]
+        local = self.directions(msg)[keep] * r[:, None]
+        points = geometry.apply(conversions.transform_to_matrix(tf), local)
+        return conversions.cloud(conversions.stamp_ns(msg.header.stamp), self.frame_id, points, hit[keep])
+
+    def skip(self, msg, why):
+        self.skipped_scans += 1
+        rospy.logwarn_throttle(5.0, 'laser_to_cloud: scan at %.3f s skipped (%s); %d skipped so far'
+                               % (msg.header.stamp.to_sec(), why, self.skipped_scans))
+        return None
+
+
+def main():
+    rospy.init_node('laser_to_cloud')
+    LaserToCloud()
+    rospy.spin()

@@ -1,0 +1,185 @@
+"""The `sim` node: the pybullet quadrotor with its LIDAR, in place of hector_quadrotor + Gazebo."""
+import math
+import threading
+import time
+
+import numpy as np
+import rospy
+import tf2_ros
+from geometry_msgs.msg import Point, Twist
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import LaserScan
+from nav_msgs.msg import Odometry
+
+from uav_explorer import conversions, lidar, lockstep
+from uav_explorer.msg import Collision, Processed
+from uav_explorer.nodes.common import fatal, load_world_or_exit
+from uav_explorer.sim.simulator import Simulator
+
+
+class SimNode:
+    """Steps the simulator on sim time and publishes what hector_quadrotor would.
+
+    ROS Parameters:
+        ~world (str): a world name in config/worlds or a path to a world YAML ('single_target').
+        ~seed (int): seeds the range noise (0).
+        ~gui (bool): open pybullet's window (false).
+        ~real_time_factor (float): 0 = as fast as the pipeline allows (default); 1 = wall-clock pace.
+        ~duration (float): [s] sim time after which the sim stops stepping (0 = never).
+        ~physics_rate (float): [Hz] (200). ~state_rate (float): [Hz] of ground_truth/state and /tf (100).
+        ~sync_period (float): [s] between lock-step sync points (0.05); a multiple of the scan and
+            state periods.
+        ~wait_for (list of str): nodes whose acks on `processed` the sim waits for ([] = run free).
+        ~world_frame, ~base_frame, ~laser_frame (str): 'world', 'base_link', 'laser0_frame'.
+        ~laser/{rate, beams, angle_min, angle_max, range_min, range_max, noise_stddev}: the Hokuyo
+            UTM-30LX by default (40 Hz, 1081 beams, ±2.3562 rad, 0.2–30 m, σ 0.004 m).
+        ~flight/{max_xy, max_z, max_yaw_rate, max_accel, max_tilt, velocity_gain, position_gain,
+            attitude_frequency, timeout}: the on-board velocity controller (timeout 0.5 s → hover).
+
+    Subscribed Topics:
+        cmd_vel (geometry_msgs/Twist): linear [m/s] in the yaw-aligned frame, angular.z [rad/s].
+        processed (uav_explorer/Processed): lock-step acks of the ~wait_for nodes.
+
+    Published Topics:
+        /clock (rosgraph_msgs/Clock); scan (sensor_msgs/LaserScan, laser0_frame, 40 Hz);
+        ground_truth/state (nav_msgs/Odometry, world, 100 Hz; twist in base_link as the message defines);
+        /tf world→base_link (state rate and every scan instant); /tf_static base_link→laser0_frame;
+        collisions (uav_explorer/Collision): one message per new contact, with the running count.
+    """
+
+    def __init__(self):
+        self.world = load_world_or_exit()
+        p = lambda name, default: rospy.get_param('~' + name, default)  # noqa: E731
+        self.frames = (p('world_frame', 'world'), p('base_frame', 'base_link'), p('laser_frame', 'laser0_frame'))
+        laser = {k: float(p('laser/' + k, v)) for k, v in lidar.UTM30LX.items()}
+        laser['beams'] = int(laser['beams'])
+        flight = {k: float(v) for k, v in (p('flight', {}) or {}).items()}
+        self.rtf = float(p('real_time_factor', 0.0))
+        self.duration = float(p('duration', 0.0))
+        try:
+            self.sim = Simulator(self.world, seed=int(p('seed', 0)), physics_rate=float(p('physics_rate', 200.0)),
+                                 state_rate=float(p('state_rate', 100.0)), laser=laser, flight=flight,
+                                 gui=bool(p('gui', False)))
+            self.sync_every = int(round(float(p('sync_period', 0.05)) * self.sim.physics_rate))
+            if self.sync_every < 1 or self.sync_every % self.sim.scan_every or self.sync_every % self.sim.state_every:
+                raise ValueError('~sync_period must be a multiple of the scan and state periods')
+        except (ValueError, TypeError) as e:
+            fatal('bad parameter: %s' % e)
+        self.barrier = lockstep.Barrier(p('wait_for', []) or [])
+        self.cond = threading.Condition()
+        self.pending = None
+        self.commands = 0
+        self.refused = 0
+        self.clock_pub = rospy.Publisher('/clock', Clock, queue_size=None, latch=True)
+        self.scan_pub = rospy.Publisher('scan', LaserScan, queue_size=None, tcp_nodelay=True)
+        self.state_pub = rospy.Publisher('ground_truth/state', Odometry, queue_size=None, tcp_nodelay=True)
+        self.collision_pub = rospy.Publisher('collisions', Collision, queue_size=None, latch=True)
+        self.tf = tf2_ros.TransformBroadcaster()
+        self.tf_static = tf2_ros.StaticTransformBroadcaster()
+        rospy.Subscriber('cmd_vel', Twist, self.on_cmd_vel, queue_size=None, tcp_nodelay=True)
+        rospy.Subscriber('processed', Processed, self.on_processed, queue_size=None, tcp_nodelay=True)
+
+    def on_cmd_vel(self, msg):
+        with self.cond:
+            self.pending = ((msg.linear.x, msg.linear.y, msg.linear.z), msg.angular.z)
+            self.commands += 1
+            self.cond.notify_all()
+
+    def on_processed(self, msg):
+        ack = lockstep.Ack(conversions.stamp_ns(msg.stamp), conversions.stamp_ns(msg.produced), msg.upstream,
+                           conversions.stamp_ns(msg.consumed), msg.commands)
+        with self.cond:
+            if self.barrier.update(msg.node, ack):
+                self.cond.notify_all()
+
+    def publish_time(self, ns):
+        self.clock_pub.publish(Clock(clock=conversions.to_stamp(ns)))
+        world, base, _ = self.frames
+        self.tf.sendTransform(conversions.transform_stamped(self.sim.base_pose(), ns, world, base))
+
+    def publish_state(self, ns):
+        pos, quat, lin, ang = self.sim.state()
+        self.state_pub.publish(conversions.odometry(ns, pos, quat, lin, ang, self.frames[0], self.frames[1]))
+
+    def publish_scan(self):
+        s = self.sim.scan()
+        las = self.sim.laser
+        self.scan_pub.publish(conversions.laser_scan(s.stamp_ns, self.frames[2], s.ranges, las['angle_min'],
+                                                     self.sim.angle_increment, las['range_min'],
+                                                     las['range_max'], 1.0 / las['rate']))
+
+    def publish_collision(self, ev):
+        self.collision_pub.publish(Collision(header=conversions.header(ev.stamp_ns, self.frames[0]), other=ev.other,
+                                             position=Point(*ev.point), count=ev.count))
+
+    def apply_pending(self):
+        with self.cond:
+            pending, self.pending = self.pending, None
+        if pending is not None and not self.sim.command(*pending):
+            self.refused += 1
+            rospy.logwarn_throttle(5.0, 'cmd_vel with NaN/inf ignored (%d so far)' % self.refused)
+
+    def wait_ready(self):
+        missing = self.barrier.missing()
+        if missing:
+            rospy.loginfo('sim: waiting for %s to be ready', ', '.join(missing))
+        with self.cond:
+            while self.barrier.missing() and not rospy.is_shutdown():
+                self.cond.wait(0.2)
+        rospy.loginfo('sim: running (%s)', 'lock-step with ' + ', '.join(self.barrier.nodes)
+                      if self.barrier.nodes else 'free, no consumers registered')
+
+    def wait_sync(self, ns):
+        warned = time.monotonic()
+        with self.cond:
+            while not rospy.is_shutdown():
+                blocking = self.barrier.blocking(ns, self.commands)
+                if not blocking:
+                    return
+                self.cond.wait(0.5)
+                if time.monotonic() - warned > 10.0:
+                    warned = time.monotonic()
+                    rospy.logwarn('sim: t=%.3f s still waiting: %s', ns * 1e-9,
+                                  '; '.join('%s %s' % b for b in blocking))
+
+    def run(self):
+        world, base, laser = self.frames
+        self.tf_static.sendTransform(conversions.transform_stamped(self.sim.mount, 0, base, laser))
+        self.clock_pub.publish(Clock(clock=rospy.Time(0)))
+        self.wait_ready()
+        self.publish_time(0)
+        self.publish_state(0)
+        sim = self.sim
+        wall0 = time.monotonic()
+        end_steps = math.inf if self.duration <= 0 else int(round(self.duration * sim.physics_rate))
+        while not rospy.is_shutdown() and sim.steps < end_steps:
+            self.apply_pending()
+            for ev in sim.step():
+                self.publish_collision(ev)
+            ns = sim.stamp_ns
+            state_due, scan_due = sim.state_due(), sim.scan_due()
+            if state_due or scan_due:
+                self.publish_time(ns)
+            if state_due:
+                self.publish_state(ns)
+            if scan_due:
+                self.publish_scan()
+            if self.barrier.nodes and sim.steps % self.sync_every == 0:
+                self.wait_sync(ns)
+            if self.rtf > 0:
+                ahead = ns * 1e-9 / self.rtf - (time.monotonic() - wall0)
+                if ahead > 0:
+                    time.sleep(ahead)
+        wall = time.monotonic() - wall0
+        rospy.loginfo('sim: stopped at t=%.2f s after %.1f s wall (real-time factor %.2f), %d collisions',
+                      sim.time, wall, sim.time / max(wall, 1e-9), sim.collisions)
+        rospy.spin()  # keep serving the last clock and latched topics until shutdown
+
+
+def main():
+    rospy.init_node('sim')
+    node = SimNode()
+    try:
+        node.run()
+    finally:
+        node.sim.close()
