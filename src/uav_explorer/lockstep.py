@@ -4,7 +4,8 @@ ROS-free. Each node listed in the sim's ~wait_for acknowledges on `processed` (u
 the newest sim-time input it has completely handled. At every sync point t the sim waits until,
 for every listed node n:
 
-1. n.stamp >= t — it has handled everything up to t (scans, clouds, grids or states);
+1. n.stamp >= t, if n is `clocked` (it reads inputs that come every scan or state, e.g. clouds or
+   ground_truth/state) — it has handled everything up to t;
 2. if n.upstream is set: n.consumed >= ack[n.upstream].produced — it has seen the newest message
    its upstream node published (the plan, say), so a message that raced its sender's ack on another
    connection is never missed;
@@ -19,10 +20,10 @@ the same world, strategy and seed give the same trajectory however fast or loade
 class Ack:
     """One node's newest acknowledgement (stamps in integer nanoseconds)."""
 
-    __slots__ = ('stamp', 'produced', 'upstream', 'consumed', 'commands')
+    __slots__ = ('stamp', 'produced', 'upstream', 'consumed', 'commands', 'clocked')
 
-    def __init__(self, stamp=0, produced=0, upstream='', consumed=0, commands=0):
-        self.stamp, self.produced, self.upstream = stamp, produced, upstream
+    def __init__(self, stamp=0, produced=0, upstream='', consumed=0, commands=0, clocked=True):
+        self.stamp, self.produced, self.upstream, self.clocked = stamp, produced, upstream, clocked
         self.consumed, self.commands = consumed, commands
 
 
@@ -71,9 +72,9 @@ class Barrier:
         for n, a in self.acks.items():
             if a is None:
                 out.append((n, 'not ready'))
-            elif a.stamp < t:
+            elif a.clocked and a.stamp < t:
                 out.append((n, 'has handled up to %.3f s' % (a.stamp * 1e-9)))
-            elif a.upstream:
+            if a is not None and a.upstream:
                 up = self.acks.get(a.upstream)
                 if up is not None and a.consumed < up.produced:
                     out.append((n, 'has not yet seen %s\'s output of %.3f s' % (a.upstream, up.produced * 1e-9)))

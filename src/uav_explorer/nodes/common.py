@@ -18,14 +18,15 @@ class Acknowledger:
     Args:
         inputs (list of rospy.Subscriber): what must be connected before this node is ready.
         upstream (str): the lock-stepped node whose output this node consumes ('' if none).
+        clocked (bool): its inputs come every scan or state (see uav_explorer.lockstep).
         enabled (bool): False (the ~lockstep param) publishes nothing — the node then runs free.
     """
 
-    def __init__(self, inputs, upstream='', enabled=True):
+    def __init__(self, inputs, upstream='', clocked=True, enabled=True):
         self.name = rospy.get_name().rsplit('/', 1)[-1]
         self.inputs, self.upstream, self.enabled = inputs, upstream, enabled
         self.pub = rospy.Publisher('processed', Processed, queue_size=None, tcp_nodelay=True)
-        self.msg = Processed(node=self.name, upstream=upstream)
+        self.msg = Processed(node=self.name, upstream=upstream, clocked=clocked)
         self._started = False
         self._lock = threading.Lock()
         if enabled:

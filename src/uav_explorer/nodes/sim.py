@@ -87,7 +87,7 @@ class SimNode:
 
     def on_processed(self, msg):
         ack = lockstep.Ack(conversions.stamp_ns(msg.stamp), conversions.stamp_ns(msg.produced), msg.upstream,
-                           conversions.stamp_ns(msg.consumed), msg.commands)
+                           conversions.stamp_ns(msg.consumed), msg.commands, msg.clocked)
         with self.cond:
             if self.barrier.update(msg.node, ack):
                 self.cond.notify_all()

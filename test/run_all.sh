@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Every unit test (pytest, no master) and every rostest (test/rostest/*.test, each on its own
+# master). Ends with one summary line and a non-zero exit if anything failed.
+# Usage: test/run_all.sh [--rostest-only | --unit-only] [rostest name filter]
+set -u
+cd "$(dirname "$0")/.."
+mode=${1:-all}
+filter=${2:-}
+unit_rc=0
+if [ "$mode" != "--rostest-only" ]; then
+  python -m pytest -q test/unit
+  unit_rc=$?
+fi
+passed=0; failed=0; failures=""
+if [ "$mode" != "--unit-only" ]; then
+  export ROS_HOME=${ROS_HOME:-$(pwd)/.ws/ros_home}
+  for t in test/rostest/*.test; do
+    name=$(basename "$t")
+    [ -n "$filter" ] && [[ "$name" != *"$filter"* ]] && continue
+    echo "=== rostest $name"
+    start=$(date +%s)
+    if rostest --text uav_explorer "$name" > ".ws/rostest_${name%.test}.log" 2>&1; then
+      passed=$((passed + 1)); echo "    passed in $(( $(date +%s) - start )) s"
+    else
+      failed=$((failed + 1)); failures="$failures $name"
+      echo "    FAILED in $(( $(date +%s) - start )) s; the end of its log (.ws/rostest_${name%.test}.log):"
+      tail -40 ".ws/rostest_${name%.test}.log" | sed 's/^/    | /'
+    fi
+  done
+  echo "rostest: $passed passed, $failed failed${failures:+ (}${failures# }${failures:+)}"
+fi
+[ $unit_rc -eq 0 ] && [ $failed -eq 0 ]

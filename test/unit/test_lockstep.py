@@ -1,0 +1,41 @@
+"""The lock-step barrier's rules (uav_explorer.lockstep)."""
+from uav_explorer.lockstep import Ack, Barrier
+
+MS = 1000000
+
+
+def test_no_nodes_never_blocks():
+    assert Barrier([]).blocking(50 * MS, 0) == []
+
+
+def test_waits_until_every_clocked_node_has_handled_t():
+    b = Barrier(['octomap_server', 'occupancy_grid'])
+    assert [n for n, _ in b.blocking(0, 0)] == ['octomap_server', 'occupancy_grid']
+    b.update('octomap_server', Ack(stamp=50 * MS))
+    b.update('occupancy_grid', Ack(stamp=25 * MS))
+    assert [n for n, _ in b.blocking(50 * MS, 0)] == ['occupancy_grid']
+    b.update('occupancy_grid', Ack(stamp=50 * MS))
+    assert b.blocking(50 * MS, 0) == []
+
+
+def test_acks_of_unlisted_nodes_are_ignored_and_acks_never_go_back():
+    b = Barrier(['a'])
+    assert not b.update('stranger', Ack(stamp=10))
+    b.update('a', Ack(stamp=100))
+    b.update('a', Ack(stamp=50))     # a late, older ack on another connection
+    assert b.acks['a'].stamp == 100
+
+
+def test_an_unclocked_node_must_have_seen_its_upstreams_newest_output():
+    b = Barrier(['occupancy_grid', 'nbv_planner'])
+    b.update('occupancy_grid', Ack(stamp=250 * MS, produced=250 * MS))
+    b.update('nbv_planner', Ack(stamp=0, upstream='occupancy_grid', consumed=200 * MS, clocked=False))
+    assert [n for n, _ in b.blocking(250 * MS, 0)] == ['nbv_planner']
+    b.update('nbv_planner', Ack(stamp=0, upstream='occupancy_grid', consumed=250 * MS, clocked=False))
+    assert b.blocking(250 * MS, 0) == []
+
+
+def test_the_commands_a_node_sent_must_have_arrived():
+    b = Barrier(['controller'])
+    b.update('controller', Ack(stamp=50 * MS, commands=3))
+    assert b.blocking(50 * MS, 2) and not b.blocking(50 * MS, 3)
