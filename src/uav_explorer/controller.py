@@ -1,0 +1,195 @@
+"""The path follower of the paper's §III-E: P-control towards the path with a sigmoid scaling.
+
+numpy only, ROS-free. The law, for a path densified to ``step`` and the quadrotor at p:
+
+    i = nearest path point (searched forward from the last one)
+    e = |p_i - p|
+    s = 2 / (1 + exp((e - 0.9) / 0.8))          # 1.51 on the path, 1 at e = 0.9 m, -> 0 far off
+    v = (p_{i+L} - p) * s * gain, clamped to |v| <= v_max
+
+The paper writes p_{i+1} (L = 1) with ``gain`` 1 on a path densified to 0.05 m: that law is
+``lookahead=0.05, gain=1.0`` here and flies at about 0.05 * 1.51 = 0.075 m/s, far too slow for a
+9.5 min exploration. The default looks ``lookahead=1.0`` m ahead (L = round(1.0 / 0.05) = 20), which
+cruises at about 1.51 m/s and slows down by itself on the last metre.
+
+cmd_vel's linear part is in the yaw-aligned frame (hector's base_stabilized): rotate the world-frame
+velocity with :func:`world_to_yaw_frame` before publishing.
+"""
+import logging
+import math
+
+import numpy as np
+
+LOG = logging.getLogger(__name__)
+
+
+def densify(points, step=0.05):
+    """Subdivides a polyline into straight pieces no longer than step.
+
+    Args:
+        points (array-like): (N, 3) path vertices [m].
+        step (float): largest spacing [m], > 0.
+
+    Returns:
+        np.ndarray: (M, 3) points [m]; every original point is kept (in order), the first and last
+        included; consecutive points are at most ``step`` apart.
+    """
+    if step <= 0:
+        raise ValueError('densify step must be > 0, got %r' % step)
+    p = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+    if len(p) < 2:
+        return p.copy()
+    seg = np.diff(p, axis=0)
+    n = np.maximum(np.ceil(np.linalg.norm(seg, axis=1) / step), 1).astype(np.int64)
+    owner = np.repeat(np.arange(len(seg)), n)                  # segment of each output point
+    first = np.concatenate(([0], np.cumsum(n)[:-1]))
+    t = (np.arange(owner.size) - first[owner]) / n[owner]       # 0, 1/n, ..., (n-1)/n
+    out = p[owner] + t[:, None] * seg[owner]
+    return np.vstack([out, p[-1:]])
+
+
+def sigmoid_scale(e):
+    """The paper's speed scaling s(e) = 2 / (1 + exp((e - 0.9) / 0.8)).
+
+    Args:
+        e (float or np.ndarray): distance from the path [m].
+
+    Returns:
+        float or np.ndarray: s, in (0, 2); 2 / (1 + exp(-1.125)) = 1.51 at e = 0, 1 at e = 0.9 m.
+    """
+    return 2.0 / (1.0 + np.exp((np.asarray(e, dtype=np.float64) - 0.9) / 0.8))
+
+
+class PathFollower:
+    """Follows a densified path with the §III-E law (see the module docstring).
+
+    The nearest point is searched only in ``[last, last + search_ahead]`` (arc length), so on a path
+    that loops or passes near itself the follower never jumps back to an earlier (or far later)
+    part. A new path (different array contents) restarts the search at its first point.
+
+    Args:
+        v_max (float): speed limit [m/s] (norm of the 3-D velocity).
+        lookahead (float): how far ahead of the nearest point to aim [m] of arc length; on a path
+            densified to ``step`` this is L = round(lookahead / step) points.
+        gain (float): proportional gain [1/s].
+        goal_tolerance (float): done when the last point is this close [m].
+        search_ahead (float): arc length [m] searched forward for the nearest point.
+    """
+
+    def __init__(self, v_max=2.0, lookahead=1.0, gain=1.0, goal_tolerance=0.15, search_ahead=2.0):
+        if v_max <= 0 or lookahead < 0 or gain <= 0 or goal_tolerance <= 0 or search_ahead <= 0:
+            raise ValueError('PathFollower needs v_max, gain, goal_tolerance, search_ahead > 0 and '
+                             'lookahead >= 0')
+        self.v_max = float(v_max)
+        self.lookahead = float(lookahead)
+        self.gain = float(gain)
+        self.goal_tolerance = float(goal_tolerance)
+        self.search_ahead = float(search_ahead)
+        self.reset()
+
+    def reset(self):
+        """Forgets the current path: the next command starts at its first point."""
+        self._path = None
+        self._arc = None
+        self.index = 0
+        self.error = 0.0
+
+    def _set_path(self, path):
+        if self._path is not None and (path is self._path or (path.shape == self._path.shape and
+                                                               np.array_equal(path, self._path))):
+            return
+        self._path = path.copy()
+        self._arc = np.concatenate(([0.0], np.cumsum(np.linalg.norm(np.diff(path, axis=0), axis=1))))
+        self.index = 0
+
+    def command(self, path_dense, position):
+        """One control step.
+
+        Args:
+            path_dense (array-like): (M, 3) densified path [m], world frame (see :func:`densify`).
+            position (array-like): (3,) the quadrotor's position [m], world frame.
+
+        Returns:
+            tuple: (velocity (3,) world frame [m/s], done bool). done (with zero velocity) when the
+            last point is within goal_tolerance and the follower has reached the path's end part
+            (so a closed loop is not done at its start); an empty path is done at once.
+        """
+        path = np.asarray(path_dense, dtype=np.float64).reshape(-1, 3)
+        p = np.asarray(position, dtype=np.float64)
+        if len(path) == 0:
+            return np.zeros(3), True
+        self._set_path(path)
+        arc = self._arc
+        hi = int(np.searchsorted(arc, arc[self.index] + self.search_ahead, side='right'))
+        window = path[self.index:max(hi, self.index + 1)]
+        d = np.linalg.norm(window - p, axis=1)
+        self.index += int(np.argmin(d))
+        i = self.index
+        self.error = e = float(d.min())
+
+        near_end = arc[-1] - arc[i] <= self.lookahead + self.goal_tolerance
+        if near_end and np.linalg.norm(path[-1] - p) <= self.goal_tolerance:
+            return np.zeros(3), True
+
+        # L: the point whose arc length is nearest to arc[i] + lookahead, at least one ahead.
+        target = arc[i] + self.lookahead
+        j = int(np.searchsorted(arc, target))
+        if j >= len(arc):
+            j = len(arc) - 1
+        elif j > 0 and target - arc[j - 1] < arc[j] - target:
+            j -= 1
+        j = min(max(j, i + 1), len(arc) - 1)
+        v = (path[j] - p) * float(sigmoid_scale(e)) * self.gain
+        speed = float(np.linalg.norm(v))
+        if speed > self.v_max:
+            v *= self.v_max / speed
+        return v, False
+
+
+def wrap_angle(a):
+    """An angle [rad] wrapped to [-pi, pi)."""
+    return (a + math.pi) % (2 * math.pi) - math.pi
+
+
+def yaw_rate(current_yaw, velocity, mode='hold', hold_yaw=0.0, k=1.0, max_rate=1.0, min_speed=0.1):
+    """Yaw-rate command: hold a fixed heading, or turn to face the direction of travel.
+
+    Args:
+        current_yaw (float): [rad].
+        velocity (array-like): (3,) commanded world-frame velocity [m/s].
+        mode (str): 'hold' (aim at hold_yaw) or 'travel' (aim along the horizontal velocity; holds
+            the current yaw below min_speed, where the direction is meaningless).
+        hold_yaw (float): heading for 'hold' [rad].
+        k (float): proportional gain [1/s].
+        max_rate (float): limit [rad/s].
+        min_speed (float): horizontal speed [m/s] below which 'travel' does not turn.
+
+    Returns:
+        float: yaw rate [rad/s], |rate| <= max_rate, along the shorter way round.
+    """
+    if mode == 'hold':
+        target = hold_yaw
+    elif mode == 'travel':
+        vx, vy = float(velocity[0]), float(velocity[1])
+        if math.hypot(vx, vy) < min_speed:
+            return 0.0
+        target = math.atan2(vy, vx)
+    else:
+        raise ValueError("yaw mode %r: expected 'hold' or 'travel'" % mode)
+    return float(np.clip(k * wrap_angle(target - current_yaw), -max_rate, max_rate))
+
+
+def world_to_yaw_frame(v, yaw):
+    """Rotates a world-frame vector into the yaw-aligned frame (rotation by -yaw about z).
+
+    Args:
+        v (array-like): (3,) world-frame vector (e.g. velocity [m/s]).
+        yaw (float): the body's yaw [rad].
+
+    Returns:
+        np.ndarray: (3,) the same vector in the frame whose x axis points along the heading and
+        whose z axis is the world's (hector's base_stabilized).
+    """
+    v = np.asarray(v, dtype=np.float64)
+    c, s = math.cos(yaw), math.sin(yaw)
+    return np.array([c * v[0] + s * v[1], -s * v[0] + c * v[1], v[2]])

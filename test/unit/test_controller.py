@@ -1,0 +1,125 @@
+"""The §III-E path follower (uav_explorer.controller): scaling law, densify, limits, goal, frames."""
+import math
+
+import numpy as np
+import pytest
+
+from uav_explorer import controller
+from uav_explorer.controller import PathFollower, densify, sigmoid_scale
+
+
+def test_scaling_law_hand_values():
+    assert sigmoid_scale(0.0) == pytest.approx(2 / (1 + math.exp(-1.125)))
+    assert sigmoid_scale(0.0) == pytest.approx(1.50983, abs=1e-5)
+    assert sigmoid_scale(0.9) == pytest.approx(1.0)
+    assert sigmoid_scale(1.7) == pytest.approx(2 / (1 + math.e))
+    assert sigmoid_scale(20.0) < 1e-9
+    assert np.all(np.diff(sigmoid_scale(np.linspace(0, 5, 50))) < 0)
+
+
+def test_densify_spacing_and_endpoints():
+    pts = np.array([[0, 0, 0], [1, 0, 0], [1, 0.33, 2], [1, 0.33, 2], [0, 0, 0]], dtype=float)
+    d = densify(pts, step=0.05)
+    gaps = np.linalg.norm(np.diff(d, axis=0), axis=1)
+    assert gaps.max() <= 0.05 + 1e-12
+    np.testing.assert_allclose(d[0], pts[0])
+    np.testing.assert_allclose(d[-1], pts[-1])
+    for p in pts:  # every original point is kept
+        assert np.min(np.linalg.norm(d - p, axis=1)) < 1e-12
+    assert len(densify(np.array([[1, 2, 3.0]]))) == 1
+    assert densify(np.zeros((0, 3))).shape == (0, 3)
+    with pytest.raises(ValueError):
+        densify(pts, step=0)
+    np.testing.assert_allclose(densify([[0, 0, 0], [0.1, 0, 0]], step=0.05), [[0, 0, 0], [0.05, 0, 0], [0.1, 0, 0]])
+
+
+def straight(length=5.0):
+    return densify(np.array([[0, 0, 1], [length, 0, 1]], dtype=float), 0.05)
+
+
+def test_command_on_the_path_aims_lookahead_ahead():
+    f = PathFollower(v_max=10.0, lookahead=1.0, gain=1.0)
+    v, done = f.command(straight(), np.array([0.0, 0.0, 1.0]))
+    assert not done
+    np.testing.assert_allclose(v, [1.0 * sigmoid_scale(0.0), 0, 0], atol=1e-9)
+
+
+def test_literal_paper_law_is_very_slow():
+    f = PathFollower(lookahead=0.05, gain=1.0)
+    v, _ = f.command(straight(), np.array([1.0, 0.0, 1.0]))
+    assert np.linalg.norm(v) == pytest.approx(0.05 * sigmoid_scale(0.0), rel=1e-6)
+
+
+def test_off_the_path_uses_the_scaled_error():
+    f = PathFollower(v_max=10.0, lookahead=1.0, gain=2.0)
+    p = np.array([2.0, 0.9, 1.0])
+    v, _ = f.command(straight(), p)
+    np.testing.assert_allclose(v, (np.array([3.0, 0, 1]) - p) * 1.0 * 2.0, atol=1e-9)
+
+
+def test_velocity_is_clamped_to_v_max():
+    f = PathFollower(v_max=0.5, lookahead=3.0, gain=5.0)
+    v, _ = f.command(straight(), np.array([0.0, 0.0, 1.0]))
+    assert np.linalg.norm(v) == pytest.approx(0.5)
+    assert v[0] > 0 and abs(v[1]) < 1e-12
+
+
+def test_done_at_the_goal_and_a_simulated_flight_reaches_it():
+    path = densify(np.array([[0, 0, 1], [3, 0, 1], [3, 3, 2]], dtype=float))
+    f = PathFollower()
+    p, dt = path[0].copy(), 0.025
+    for step in range(2000):
+        v, done = f.command(path, p)
+        if done:
+            break
+        assert np.linalg.norm(v) <= 2.0 + 1e-9
+        p = p + v * dt
+    assert done and np.linalg.norm(p - path[-1]) <= 0.15
+    assert step * dt < 20.0  # ~7.2 m of path: the default lookahead flies, the paper's law would crawl
+    v, done = f.command(path, path[-1] + [0.1, 0, 0])
+    assert done and np.all(v == 0)
+
+
+def test_a_closed_loop_is_not_done_at_its_start_and_never_jumps_back():
+    ring = np.array([[math.cos(a), math.sin(a), 1.0] for a in np.linspace(0, 2 * math.pi, 33)])
+    ring[-1] = ring[0]
+    path = densify(ring, 0.05)
+    f = PathFollower(lookahead=0.3)
+    v, done = f.command(path, path[0])
+    assert not done and v[1] > 0  # sets off along the loop
+    p, last = path[0].copy(), 0
+    for _ in range(4000):
+        v, done = f.command(path, p)
+        assert f.index >= last
+        last = f.index
+        if done:
+            break
+        p = p + v * 0.025
+    assert done and f.index > len(path) - 20
+
+
+def test_a_new_path_restarts_the_search():
+    f = PathFollower()
+    f.command(straight(5.0), np.array([4.0, 0, 1]))
+    assert f.index > 0
+    f.command(straight(5.0)[::-1].copy(), np.array([4.0, 0, 1]))
+    assert f.index <= 20  # the new path starts at x = 5
+    assert f.command(np.zeros((0, 3)), np.zeros(3))[1]
+
+
+def test_world_to_yaw_frame_rotation():
+    np.testing.assert_allclose(controller.world_to_yaw_frame([1, 0, 0.5], math.pi / 2), [0, -1, 0.5], atol=1e-12)
+    np.testing.assert_allclose(controller.world_to_yaw_frame([1, 1, 0], math.pi / 4), [math.sqrt(2), 0, 0],
+                               atol=1e-12)
+    np.testing.assert_allclose(controller.world_to_yaw_frame([0.3, -2, 1], 0.0), [0.3, -2, 1])
+
+
+def test_yaw_rate_hold_and_travel():
+    assert controller.yaw_rate(0.0, [0, 0, 0], 'hold', hold_yaw=0.5) == pytest.approx(0.5)
+    assert controller.yaw_rate(0.0, [0, 0, 0], 'hold', hold_yaw=3.0, max_rate=1.0) == pytest.approx(1.0)
+    # The shorter way round: from 3.0 rad to -3.0 rad is +0.28 rad, not -6.
+    assert controller.yaw_rate(3.0, [0, 0, 0], 'hold', hold_yaw=-3.0) == pytest.approx(2 * math.pi - 6.0)
+    assert controller.yaw_rate(0.0, [0, 1, 0], 'travel', k=0.5, max_rate=2.0) == pytest.approx(math.pi / 4)
+    assert controller.yaw_rate(1.0, [0.01, 0, 0], 'travel') == 0.0
+    with pytest.raises(ValueError):
+        controller.yaw_rate(0.0, [1, 0, 0], 'spin')

@@ -1,0 +1,211 @@
+"""Next-best-view strategies (uav_explorer.nbv) on hand-made Region grids."""
+import numpy as np
+import pytest
+from scipy import stats
+
+from uav_explorer import nbv
+
+UNKNOWN, FREE, OCCUPIED = nbv.UNKNOWN, nbv.FREE, nbv.OCCUPIED
+
+
+def corridor(n=10, frontier_at=(), res=1.0, current=(0, 0, 0), blocked=()):
+    """A (n, 1, 1) row of Free Regions with frontier flags; blocked Regions are Occupied."""
+    status = np.full((n, 1, 1), FREE, dtype=np.uint8)
+    for i in blocked:
+        status[i] = OCCUPIED
+    frontier = np.zeros(status.shape, dtype=bool)
+    for i in frontier_at:
+        frontier[i] = True
+    return nbv.make_view(status, frontier, status == FREE, current, np.zeros(3), res)
+
+
+def room(current=(1, 1, 0)):
+    """A 6 x 6 x 1 room, a wall at i = 3 with a pocket behind it unreachable; frontier on its rim."""
+    status = np.full((6, 6, 1), FREE, dtype=np.uint8)
+    status[3, :, 0] = OCCUPIED
+    frontier = np.zeros(status.shape, dtype=bool)
+    frontier[0, :, 0] = frontier[:3, 5, 0] = True
+    frontier[5, :, 0] = True  # behind the wall: never reachable
+    return nbv.make_view(status, frontier, status == FREE, current, np.zeros(3), 0.5)
+
+
+def test_frontier_prefers_the_band_beyond_min_distance():
+    view = corridor(frontier_at=(1, 4, 7))
+    assert nbv.Frontier(min_distance=1.5).choose(view) == (4, 0, 0)
+    assert nbv.Frontier(min_distance=5.0).choose(view) == (7, 0, 0)
+    assert nbv.Frontier(min_distance=0.0).choose(view) == (1, 0, 0)
+
+
+def test_frontier_falls_back_to_the_nearest_when_the_band_is_empty():
+    view = corridor(frontier_at=(2, 1))
+    assert nbv.Frontier(min_distance=5.0).choose(view) == (1, 0, 0)
+
+
+def test_frontier_uses_path_cost_and_reachability():
+    # Frontier at 3 is straight-line near but behind an obstacle: not reachable in a corridor.
+    view = corridor(frontier_at=(3, 8), blocked=(2,))
+    assert nbv.Frontier().choose(view) is None
+    view = room()
+    goal = nbv.Frontier(min_distance=0.0).choose(view)
+    assert goal[0] < 3 and view.frontier[goal]
+    assert nbv.Frontier().choose(corridor()) is None  # no frontier at all
+
+
+def test_frontier_skips_visited_frontiers_unless_nothing_else_is_left():
+    f = nbv.Frontier(min_distance=0.0)
+    assert f.choose(corridor(frontier_at=(2, 5))) == (2, 0, 0)
+    assert f.choose(corridor(frontier_at=(2, 5), current=(2, 0, 0))) == (5, 0, 0)
+    # Back at 0: 2 was visited and did not clear, so 5 — unless skip_visited is off (the paper).
+    assert f.choose(corridor(frontier_at=(2, 5))) == (5, 0, 0)
+    paper = nbv.Frontier(min_distance=0.0, skip_visited=False)
+    paper.choose(corridor(frontier_at=(2, 5), current=(2, 0, 0)))
+    assert paper.choose(corridor(frontier_at=(2, 5))) == (2, 0, 0)
+    assert f.choose(corridor(frontier_at=(2,), current=(5, 0, 0))) == (2, 0, 0)  # only a visited one
+
+
+def test_random_walk_picks_only_reachable_free_regions_uniformly():
+    view = room()
+    walk = nbv.RandomWalk(np.random.default_rng(0))
+    reachable = {tuple(p) for p in np.argwhere(np.isfinite(view.costs) & view.passable)} - {view.current}
+    assert len(reachable) == 17
+    draws = [walk.choose(view) for _ in range(3400)]
+    assert set(draws) == reachable
+    counts = np.array([draws.count(r) for r in sorted(reachable)])
+    assert stats.chisquare(counts).pvalue > 1e-3
+    status = np.full((2, 1, 1), OCCUPIED, dtype=np.uint8)
+    status[0] = FREE
+    lonely = nbv.make_view(status, status == 9, status == FREE, (0, 0, 0), np.zeros(3), 0.5)
+    assert walk.choose(lonely) is None
+
+
+def many_frontiers(current=(4, 4, 1)):
+    rng = np.random.default_rng(7)
+    status = np.full((9, 9, 3), FREE, dtype=np.uint8)
+    frontier = rng.random(status.shape) < 0.3
+    return nbv.make_view(status, frontier, status == FREE, current, np.zeros(3), 0.5)
+
+
+def goals(strategy, currents):
+    return [strategy.choose(many_frontiers(c)) for c in currents]
+
+
+CURRENTS = [(4, 4, 1), (1, 1, 0), (7, 2, 2), (3, 6, 1), (8, 8, 0), (0, 5, 2)] * 2
+
+
+def test_frontier_random_noise_depends_only_on_the_seed():
+    def run(seed):
+        return goals(nbv.FrontierRandom(np.random.default_rng(seed), sigma=1.0), CURRENTS)
+    assert run(3) == run(3)
+    assert any(run(3) != run(s) for s in (4, 5, 6))
+
+
+def test_frontier_random_with_sigma_zero_is_frontier():
+    noisy = nbv.FrontierRandom(np.random.default_rng(1), sigma=0.0)
+    assert goals(noisy, CURRENTS) == goals(nbv.Frontier(), CURRENTS)
+
+
+def test_frontier_random_gaussian_noise_changes_the_choice_sometimes():
+    plain = goals(nbv.Frontier(skip_visited=False), CURRENTS)
+    noisy = goals(nbv.FrontierRandom(np.random.default_rng(2), sigma=1.0, skip_visited=False), CURRENTS)
+    assert plain != noisy
+    view = many_frontiers()
+    for g in noisy[:1]:
+        assert view.frontier[g] and view.costs[g] >= 1.5  # still a frontier in the band
+
+
+def test_seed_code_mode_takes_random_steps_at_rate_p_random():
+    view = room()
+    s = nbv.FrontierRandom(np.random.default_rng(11), mode='seed_code', p_random=0.3, skip_visited=False)
+    n = 3000
+    frontier_goal = nbv.Frontier(skip_visited=False).choose(view)
+    chosen = [s.choose(view) for _ in range(n)]
+    assert s.random_steps / n == pytest.approx(0.3, abs=0.03)
+    off = sum(g != frontier_goal for g in chosen)
+    assert off <= s.random_steps  # every other goal is the frontier goal
+
+
+def test_predefined_skips_blocked_waypoints_and_loops():
+    status = np.full((8, 1, 1), FREE, dtype=np.uint8)
+    status[5] = OCCUPIED
+    waypoints = [(2.2, 0.2, 0.2), (5.5, 0.5, 0.5), (20.0, 0.5, 0.5), (6.4, 0.1, 0.3)]
+    p = nbv.Predefined(waypoints)
+
+    def at(i):
+        return nbv.make_view(status, status == 9, status == FREE, (i, 0, 0), np.zeros(3), 1.0)
+
+    assert p.choose(at(0)) == (2, 0, 0)
+    assert p.choose(at(1)) == (2, 0, 0)  # not there yet: same waypoint
+    # Region 6 lies behind the obstacle at 5 and is unreachable from 2: everything else is skipped.
+    assert p.choose(at(2)) is None
+    assert p.choose(at(7)) == (6, 0, 0)
+    reasons = ' '.join(r for _, r in p.skipped)
+    assert 'not passable' in reasons and 'outside the grid' in reasons and 'not reachable' in reasons
+    assert p.choose(at(6)) is None and p.laps >= 1  # 2 is behind the obstacle from 6
+
+
+def test_predefined_loops_over_reachable_waypoints():
+    status = np.full((6, 1, 1), FREE, dtype=np.uint8)
+    p = nbv.Predefined([(1.5, 0.5, 0.5), (4.5, 0.5, 0.5)])
+
+    def at(i):
+        return nbv.make_view(status, status == 9, status == FREE, (i, 0, 0), np.zeros(3), 1.0)
+    seq = []
+    here = 0
+    for _ in range(5):
+        goal = p.choose(at(here))
+        seq.append(goal[0])
+        here = goal[0]
+    assert seq == [1, 4, 1, 4, 1] and p.laps == 2
+
+
+def test_make_strategy_builds_each_and_lists_names_on_error():
+    rng = np.random.default_rng(0)
+    for name in nbv.STRATEGIES:
+        assert hasattr(nbv.make_strategy(name, rng), 'choose')
+    assert nbv.make_strategy('frontier_random', rng, mode='seed_code', p_random=0.5).p_random == 0.5
+    assert len(nbv.make_strategy('predefined', rng, pattern='seed_code').waypoints) == 28
+    with pytest.raises(ValueError) as err:
+        nbv.make_strategy('frontier_random_walk', rng)
+    for name in nbv.STRATEGIES:
+        assert name in str(err.value)
+    with pytest.raises(ValueError, match='bad parameters'):
+        nbv.make_strategy('frontier', rng, sigma=1.0)
+    with pytest.raises(ValueError, match='gaussian, seed_code'):
+        nbv.make_strategy('frontier_random', rng, mode='uniform')
+
+
+def footprint_distance(points, box):
+    lo, hi = box
+    gap = np.maximum(np.maximum(lo[:2] - points[:, :2], points[:, :2] - hi[:2]), 0)
+    return np.hypot(gap[:, 0], gap[:, 1])
+
+
+def test_circle_single_duck_keeps_clear_of_walls_and_duck():
+    w = nbv.circle_waypoints(targets=nbv.SINGLE_TARGET)
+    assert w.shape == (32, 3) and set(w[:, 2]) == {1.0, 2.0}
+    r = np.hypot(w[:, 0] - 5, w[:, 1] - 5)
+    np.testing.assert_allclose(r, r[0])
+    assert 1.75 < r[0] < 4.0
+    assert np.all(w[:, :2] >= 1.0) and np.all(w[:, :2] <= 9.0)
+    assert footprint_distance(w, nbv.SINGLE_TARGET[0]).min() >= 0.75
+
+
+def test_circle_three_ducks_flies_the_low_ring_only_where_clear():
+    w = nbv.circle_waypoints(targets=nbv.MULTIPLE_TARGETS)
+    low, high = w[w[:, 2] == 1.0], w[w[:, 2] == 2.0]
+    assert len(high) == 16 and 0 < len(low) < 16
+    for box in nbv.MULTIPLE_TARGETS:
+        assert footprint_distance(low, box).min() >= 0.75
+    assert np.all(w[:, :2] >= 1.0 - 1e-9) and np.all(w[:, :2] <= 9.0 + 1e-9)
+    np.testing.assert_allclose(np.hypot(w[:, 0] - 6, w[:, 1] - 6), 3.0)
+    with pytest.raises(ValueError, match='wall_clearance'):
+        nbv.circle_waypoints(centre_xy=(0.5, 5))
+
+
+def test_seed_code_waypoints_are_a_square_low_and_an_inner_pattern_high():
+    w = nbv.seed_code_waypoints()
+    assert w.shape == (28, 3)
+    assert np.all(w[:14, 2] == 1.0) and np.all(w[14:, 2] == 2.0)
+    low = w[:14, :2]
+    assert np.all((np.isclose(low, 1.5) | np.isclose(low, 8.5)).any(axis=1))  # on the square
+    assert np.all((w[14:, :2] >= 3) & (w[14:, :2] <= 7))  # inside it
