@@ -46,8 +46,16 @@ build: venv
 	    -DCMAKE_BUILD_TYPE=Release > $(WS)/build.log 2>&1 \
 	  || { tail -40 $(WS)/build.log; echo "setup: catkin_make failed (full log: .ws/build.log)"; exit 1; }
 
+DEMO_OUT := $(TOP)/results/demo
 demo: setup
-	@$(ENV) python -m uav_explorer.tools.demo $(ARGS)
+	@echo "demo: one trial (single_target, frontier_random, seed 0, 570 s of sim time), headless"
+	@mkdir -p $(TOP)/results; $(ENV) start=$$(date +%s); roslaunch uav_explorer experiment.launch out:=$(DEMO_OUT) overwrite:=true $(ARGS) \
+	  > $(DEMO_OUT).log 2>&1 || true; \
+	  echo "demo: wall time $$(( $$(date +%s) - start )) s (log: $(DEMO_OUT).log)"; \
+	  if [ -f $(DEMO_OUT)/summary.json ]; then cat $(DEMO_OUT)/summary.json; \
+	    echo "demo: files in $(DEMO_OUT): $$(ls $(DEMO_OUT) | tr '\n' ' ')"; \
+	    grep -q '"status": "ok"' $(DEMO_OUT)/summary.json; \
+	  else tail -30 $(DEMO_OUT).log; echo "demo: no summary was written"; exit 1; fi
 
 test: setup
 	@$(ENV) bash $(TOP)/test/run_all.sh

@@ -7,6 +7,7 @@
   <arg name="real_time_factor" default="0" doc="0 = as fast as the pipeline allows, 1 = wall-clock pace"/>
   <arg name="duration" default="0" doc="[s] sim time after which the sim stops (0 = never)"/>
   <arg name="wait_for" default="[]" doc="lock-step consumers, a YAML list of node names"/>
+  <arg name="laser_to_cloud" default="true" doc="also start laser_to_cloud"/>
   <arg name="rviz" default="false"/>
 
   <param name="/use_sim_time" value="true"/>
@@ -21,7 +22,7 @@
     <rosparam param="wait_for" subst_value="true">$(arg wait_for)</rosparam>
   </node>
 
-  <node pkg="uav_explorer" type="laser_to_cloud" name="laser_to_cloud" output="screen">
+  <node if="$(arg laser_to_cloud)" pkg="uav_explorer" type="laser_to_cloud" name="laser_to_cloud" output="screen" required="true">
     <rosparam command="load" file="$(find uav_explorer)/config/laser_to_cloud.yaml"/>
   </node>
 

@@ -19,7 +19,9 @@ if [ "$mode" != "--unit-only" ]; then
     [ -n "$filter" ] && [[ "$name" != *"$filter"* ]] && continue
     echo "=== rostest $name"
     start=$(date +%s)
-    if rostest --text uav_explorer "$name" > ".ws/rostest_${name%.test}.log" 2>&1; then
+    # rostest can exit 0 on a failed test: its summary line is what counts
+    if rostest --text uav_explorer "$name" > ".ws/rostest_${name%.test}.log" 2>&1 \
+        && grep -q "RESULT: SUCCESS" ".ws/rostest_${name%.test}.log"; then
       passed=$((passed + 1)); echo "    passed in $(( $(date +%s) - start )) s"
     else
       failed=$((failed + 1)); failures="$failures $name"

@@ -31,20 +31,26 @@ class Barrier:
     """Tracks the acknowledgements of the nodes the sim waits for.
 
     Args:
-        nodes (iterable of str): node names (as they sign their acks).
+        nodes (iterable of str): node names (as they sign their acks) to wait for from the start.
+        dynamic (bool): a node that acknowledges without being listed joins from then on (so
+            `roslaunch sim.launch` and a later `roslaunch mapping.launch` still get back-pressure);
+            listed nodes are what makes the first seconds of a trial reproducible.
     """
 
-    def __init__(self, nodes):
+    def __init__(self, nodes, dynamic=False):
         self.acks = {n: None for n in nodes}
+        self.dynamic = dynamic
 
     @property
     def nodes(self):
         return list(self.acks)
 
     def update(self, node, ack):
-        """Records an ack; ignores nodes that are not waited for. Acks never move backwards."""
+        """Records an ack; ignores unlisted nodes unless dynamic. Acks never move backwards."""
         if node not in self.acks:
-            return False
+            if not self.dynamic:
+                return False
+            self.acks[node] = None
         old = self.acks[node]
         if old is not None:
             ack.stamp = max(ack.stamp, old.stamp)

@@ -39,3 +39,9 @@ def test_the_commands_a_node_sent_must_have_arrived():
     b = Barrier(['controller'])
     b.update('controller', Ack(stamp=50 * MS, commands=3))
     assert b.blocking(50 * MS, 2) and not b.blocking(50 * MS, 3)
+
+
+def test_a_dynamic_barrier_takes_in_nodes_that_announce_themselves():
+    b = Barrier([], dynamic=True)
+    assert b.update('octomap_server', Ack(stamp=0))
+    assert [n for n, _ in b.blocking(50 * MS, 0)] == ['octomap_server']

@@ -29,7 +29,9 @@ class SimNode:
         ~physics_rate (float): [Hz] (200). ~state_rate (float): [Hz] of ground_truth/state and /tf (100).
         ~sync_period (float): [s] between lock-step sync points (0.05); a multiple of the scan and
             state periods.
-        ~wait_for (list of str): nodes whose acks on `processed` the sim waits for ([] = run free).
+        ~wait_for (list of str): nodes whose acks on `processed` the sim waits for from the start.
+        ~register_consumers (bool): a node that acknowledges without being listed is waited for from
+            then on (true); with neither, the sim runs free.
         ~world_frame, ~base_frame, ~laser_frame (str): 'world', 'base_link', 'laser0_frame'.
         ~laser/{rate, beams, angle_min, angle_max, range_min, range_max, noise_stddev}: the Hokuyo
             UTM-30LX by default (40 Hz, 1081 beams, ±2.3562 rad, 0.2–30 m, σ 0.004 m).
@@ -65,7 +67,7 @@ class SimNode:
                 raise ValueError('~sync_period must be a multiple of the scan and state periods')
         except (ValueError, TypeError) as e:
             fatal('bad parameter: %s' % e)
-        self.barrier = lockstep.Barrier(p('wait_for', []) or [])
+        self.barrier = lockstep.Barrier(p('wait_for', []) or [], dynamic=bool(p('register_consumers', True)))
         self.cond = threading.Condition()
         self.pending = None
         self.commands = 0
@@ -143,6 +145,10 @@ class SimNode:
                                   '; '.join('%s %s' % b for b in blocking))
 
     def run(self):
+        self.step_until_done()
+        rospy.spin()  # keep serving the last clock and latched topics until shutdown
+
+    def step_until_done(self):
         world, base, laser = self.frames
         self.tf_static.sendTransform(conversions.transform_stamped(self.sim.mount, 0, base, laser))
         self.clock_pub.publish(Clock(clock=rospy.Time(0)))
@@ -164,7 +170,7 @@ class SimNode:
                 self.publish_state(ns)
             if scan_due:
                 self.publish_scan()
-            if self.barrier.nodes and sim.steps % self.sync_every == 0:
+            if sim.steps % self.sync_every == 0 and self.barrier.nodes:
                 self.wait_sync(ns)
             if self.rtf > 0:
                 ahead = ns * 1e-9 / self.rtf - (time.monotonic() - wall0)
@@ -173,7 +179,6 @@ class SimNode:
         wall = time.monotonic() - wall0
         rospy.loginfo('sim: stopped at t=%.2f s after %.1f s wall (real-time factor %.2f), %d collisions',
                       sim.time, wall, sim.time / max(wall, 1e-9), sim.collisions)
-        rospy.spin()  # keep serving the last clock and latched topics until shutdown
 
 
 def main():

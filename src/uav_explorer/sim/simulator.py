@@ -119,11 +119,12 @@ class Simulator:
     def _collisions(self):
         contacts = self.physics.contacts()
         if not self.airborne:
-            if contacts and all(name == 'floor' for name, _ in contacts):
-                if self.state()[0][2] < self.start_z + 0.05:
-                    return []  # the resting touch-down at the start is not a collision
-            if not contacts:
+            # Until it has clearly lifted off, resting on (and bouncing on) the floor at the start
+            # is not a collision.
+            if self.state()[0][2] > self.start_z + 0.05 and not contacts:
                 self.airborne = True
+            elif all(name == 'floor' for name, _ in contacts):
+                return []
         if not contacts:
             return []
         new = self.steps > self._in_contact_until

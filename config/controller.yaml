@@ -1,0 +1,10 @@
+# controller node (the paper's P-controller, §III-E). Loaded inside <node>.
+rate: 20.0                   # [Hz] control ticks on sim time (a divisor of the sync rate)
+v_max: 2.0                   # [m/s]
+lookahead: 1.0               # [m] (0.05 with gain 1 is the paper's literal p[i+1])
+gain: 1.0                    # [1/s]
+step: 0.05                   # [m] path densification
+goal_tolerance: 0.15         # [m]
+yaw_mode: hold               # or travel
+yaw_gain: 1.0
+max_yaw_rate: 1.0

@@ -1,0 +1,13 @@
+# nbv_planner node. Loaded inside <node>; the strategy and seed come from launch args.
+min_distance: 1.5            # [m] frontier distance preference (A* path cost)
+sigma: 1.0                   # [m] frontier_random: Gaussian noise on the scores
+mode: gaussian               # frontier_random: gaussian (the paper's text) or seed_code
+p_random: 0.3                # seed_code mode: probability of a random-walk step
+predefined: {pattern: circle}   # or seed_code (the seed code's 28 waypoints)
+allow_unknown: false
+arrival_tolerance: 0.3       # [m]
+stall_timeout: 8.0           # [s] sim
+goal_timeout: 40.0           # [s] sim
+takeoff_tolerance: 0.2       # [m]
+base_frame: base_link
+frame_id: world

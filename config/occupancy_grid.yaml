@@ -1,0 +1,17 @@
+# occupancy_grid node (the paper's two-level grid). Loaded inside <node>.
+cell_resolution: 0.1         # [m]
+region_resolution: 0.5       # [m], the quadrotor's size
+update: logodds              # or: counts (the paper's thresholds)
+sensor_model: {hit: 0.7, miss: 0.4, min: 0.12, max: 0.97}
+occupied_threshold: 0.5
+counts: {hits: 1, misses: 1}
+region: {occupied_min: 2, free_fraction: 0.25}
+frontier_method: canny       # or: neighbour
+quadrotor_radius: 0.25       # [m]
+inflation_margin: 0.1        # [m]
+clear_range: 10.0            # [m]
+grid_period: 0.25            # [s] a multiple of the sim's sync period
+marker_period: 1.0           # [s]
+frame_id: world
+sensor_frame: laser0_frame
+tf_timeout: 0.5

@@ -1,0 +1,18 @@
+# octomap_server node (octomap_server's parameter names). Loaded inside <node>.
+resolution: 0.05             # [m]
+frame_id: world
+sensor_model:
+  max_range: -1.0            # [m] -1: whole beam
+  hit: 0.7
+  miss: 0.4
+  min: 0.12
+  max: 0.97
+occupancy_min_z: 0.1         # [m] hide the floor in markers and the projected map
+occupancy_max_z: 5.0
+latch: false
+# ours
+sensor_frame: laser0_frame
+clear_range: 10.0            # [m] beams without return clear this far when max_range is -1
+publish_period: 1.0          # [s] sim time between map publications (every scan is inserted)
+insert_batch: 20             # scans merged exactly per tree update (1 = each scan on its own)
+tf_timeout: 0.5

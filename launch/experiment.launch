@@ -1,0 +1,48 @@
+<!-- One trial (DESIGN.md §6): sim, mapping and planning, lock-stepped, ended by experiment_monitor.
+     roslaunch uav_explorer experiment.launch world:=single_target strategy:=frontier_random seed:=0
+       duration:=570 out:=results/single_target/frontier_random/0 -->
+<launch>
+  <arg name="world" default="single_target" doc="a name in config/worlds or a path to a world YAML"/>
+  <arg name="strategy" default="frontier_random" doc="predefined, random_walk, frontier or frontier_random"/>
+  <arg name="seed" default="0"/>
+  <arg name="duration" default="570" doc="[s] of sim time"/>
+  <arg name="out" default="results/trial" doc="the trial directory"/>
+  <arg name="overwrite" default="false" doc="replace a complete trial in out"/>
+  <arg name="gui" default="false"/>
+  <arg name="rviz" default="false"/>
+  <arg name="record" default="false" doc="write run.bag in out"/>
+  <arg name="real_time_factor" default="0"/>
+  <!-- nodes run in ROS_HOME: a relative `out` means relative to where roslaunch was typed -->
+  <arg name="out_dir" value="$(eval arg('out') if arg('out').startswith('/') else env('PWD') + '/' + arg('out'))"/>
+
+  <include file="$(find uav_explorer)/launch/sim.launch">
+    <arg name="world" value="$(arg world)"/>
+    <arg name="gui" value="$(arg gui)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="duration" value="$(arg duration)"/>
+    <arg name="real_time_factor" value="$(arg real_time_factor)"/>
+    <arg name="wait_for" value="[laser_to_cloud, octomap_server, occupancy_grid, nbv_planner, controller]"/>
+  </include>
+  <include file="$(find uav_explorer)/launch/mapping.launch">
+    <arg name="world" value="$(arg world)"/>
+  </include>
+  <include file="$(find uav_explorer)/launch/planning.launch">
+    <arg name="world" value="$(arg world)"/>
+    <arg name="strategy" value="$(arg strategy)"/>
+    <arg name="seed" value="$(arg seed)"/>
+  </include>
+
+  <node pkg="uav_explorer" type="experiment_monitor" name="experiment_monitor" required="true" output="screen">
+    <param name="world" value="$(arg world)"/>
+    <param name="strategy" value="$(arg strategy)"/>
+    <param name="seed" value="$(arg seed)"/>
+    <param name="duration" value="$(arg duration)"/>
+    <param name="out" value="$(arg out_dir)"/>
+    <param name="overwrite" value="$(arg overwrite)"/>
+  </node>
+
+  <node if="$(arg record)" pkg="rosbag" type="record" name="record" output="log"
+        args="-O $(arg out_dir)/run.bag scan /tf /tf_static cloud ground_truth/state occupied_cells_vis_array
+              region_markers plan coverage collisions"/>
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find uav_explorer)/rviz/experiment.rviz"/>
+</launch>

@@ -1,0 +1,19 @@
+<!-- Mapping (DESIGN.md §2, §4): octomap_server and the two-level occupancy grid, both fed by
+     laser_to_cloud's cloud and both lock-stepped with the sim (they acknowledge on `processed`). -->
+<launch>
+  <arg name="world" default="single_target"/>
+  <arg name="rviz" default="false"/>
+
+  <node pkg="uav_explorer" type="octomap_server" name="octomap_server" output="screen" required="true">
+    <rosparam command="load" file="$(find uav_explorer)/config/octomap_server.yaml"/>
+    <param name="world" value="$(arg world)"/>  <!-- its bounds become the update box -->
+    <remap from="cloud_in" to="cloud"/>
+  </node>
+
+  <node pkg="uav_explorer" type="occupancy_grid" name="occupancy_grid" output="screen" required="true">
+    <rosparam command="load" file="$(find uav_explorer)/config/occupancy_grid.yaml"/>
+    <param name="world" value="$(arg world)"/>
+  </node>
+
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find uav_explorer)/rviz/mapping.rviz"/>
+</launch>

@@ -1,0 +1,21 @@
+<!-- Planning (DESIGN.md §2): next-best view, A*, the P-controller. -->
+<launch>
+  <arg name="world" default="single_target"/>
+  <arg name="strategy" default="frontier_random" doc="predefined, random_walk, frontier or frontier_random"/>
+  <arg name="seed" default="0"/>
+
+  <node pkg="uav_explorer" type="astar_planner" name="astar_planner" output="screen" required="true">
+    <rosparam command="load" file="$(find uav_explorer)/config/astar_planner.yaml"/>
+  </node>
+
+  <node pkg="uav_explorer" type="nbv_planner" name="nbv_planner" output="screen" required="true">
+    <rosparam command="load" file="$(find uav_explorer)/config/nbv_planner.yaml"/>
+    <param name="world" value="$(arg world)"/>
+    <param name="strategy" value="$(arg strategy)"/>
+    <param name="seed" value="$(arg seed)"/>
+  </node>
+
+  <node pkg="uav_explorer" type="controller" name="controller" output="screen" required="true">
+    <rosparam command="load" file="$(find uav_explorer)/config/controller.yaml"/>
+  </node>
+</launch>

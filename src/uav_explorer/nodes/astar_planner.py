@@ -1,0 +1,116 @@
+"""The `astar_planner` node: A* on the inflated Region grid, as a service."""
+import threading
+import time
+
+import numpy as np
+import rospy
+
+from uav_explorer import astar, conversions
+from uav_explorer.msg import RegionGrid
+from uav_explorer.srv import PlanPath, PlanPathResponse
+
+
+def grid_arrays(msg):
+    """(status, frontier, inflated) (nx, ny, nz) arrays of a RegionGrid message."""
+    data = np.frombuffer(bytes(msg.data), dtype=np.uint8).reshape(msg.nx, msg.ny, msg.nz)
+    return (data & RegionGrid.STATUS_MASK, (data & RegionGrid.FRONTIER) > 0, (data & RegionGrid.INFLATED) > 0)
+
+
+def passable_mask(status, inflated):
+    return (status == RegionGrid.FREE) & ~inflated
+
+
+class AstarPlanner:
+    """Answers path requests on the newest (or a given) Region grid.
+
+    A* is 26-connected with the Euclidean step length as cost and the Euclidean distance as
+    heuristic (the seed code used search depth), through Free, non-inflated Regions (Unknown too
+    when the request or ~allow_unknown says so). The start snaps to the nearest passable Region
+    (the quadrotor may hover in an inflated one near a wall); the goal does not.
+
+    ROS Parameters:
+        ~allow_unknown (bool): always let paths cross Unknown Regions (false).
+        ~grid_timeout (float): [s] wall time to wait for the grid a request names (2.0).
+        ~frame_id (str): 'world'.
+
+    Subscribed Topics:
+        region_grid (uav_explorer/RegionGrid).
+
+    Services:
+        plan_path (uav_explorer/PlanPath): start, goal → nav_msgs/Path of Region centres; "no
+            path" (goal outside the bounds, in an obstacle, walled off) is success false + message.
+    """
+
+    def __init__(self):
+        self.allow_unknown = bool(rospy.get_param('~allow_unknown', False))
+        self.timeout = float(rospy.get_param('~grid_timeout', 2.0))
+        self.frame_id = rospy.get_param('~frame_id', 'world')
+        self.grids = {}
+        self.newest = None
+        self.cond = threading.Condition()
+        rospy.Subscriber('region_grid', RegionGrid, self.on_grid, queue_size=None, buff_size=2 ** 20)
+        rospy.Service('plan_path', PlanPath, self.on_plan)
+
+    def on_grid(self, msg):
+        ns = conversions.stamp_ns(msg.header.stamp)
+        with self.cond:
+            self.grids[ns] = msg
+            self.newest = ns
+            for old in sorted(self.grids)[:-8]:
+                del self.grids[old]
+            self.cond.notify_all()
+
+    def grid_for(self, ns):
+        deadline = time.monotonic() + self.timeout
+        with self.cond:
+            while True:
+                if ns == 0 and self.newest is not None:
+                    return self.grids[self.newest]
+                if ns in self.grids:
+                    return self.grids[ns]
+                if time.monotonic() > deadline:
+                    return None
+                self.cond.wait(0.05)
+
+    def on_plan(self, req):
+        ns = conversions.stamp_ns(req.grid_stamp)
+        msg = self.grid_for(ns)
+        if msg is None:
+            return PlanPathResponse(success=False, message='no Region grid of stamp %.3f s' % (ns * 1e-9))
+        status, _, inflated = grid_arrays(msg)
+        origin = np.array([msg.origin.x, msg.origin.y, msg.origin.z])
+        res = msg.resolution
+        passable = passable_mask(status, inflated)
+        allow = (status == RegionGrid.UNKNOWN) if (req.allow_unknown or self.allow_unknown) else None
+        start = astar.point_to_region((req.start.x, req.start.y, req.start.z), origin, res)
+        goal = astar.point_to_region((req.goal.x, req.goal.y, req.goal.z), origin, res)
+        reason = self.refuse_goal(goal, status, inflated, allow)
+        if reason:
+            return PlanPathResponse(success=False, message=reason)
+        snapped = astar.nearest_passable(astar.traversable(passable, allow), start)
+        if snapped is None:
+            return PlanPathResponse(success=False, message='start %s: no passable Region nearby' % (start,))
+        result = astar.astar(passable, snapped, goal, res, allow=allow)
+        if not result.ok:
+            return PlanPathResponse(success=False, message=result.reason)
+        points = astar.path_to_points(result.path, origin, res)
+        return PlanPathResponse(success=True, message='%d Regions' % len(points), cost=result.cost,
+                                path=conversions.path(conversions.stamp_ns(msg.header.stamp), self.frame_id, points))
+
+    @staticmethod
+    def refuse_goal(goal, status, inflated, allow):
+        if not all(0 <= g < n for g, n in zip(goal, status.shape)):
+            return 'goal Region %s is outside the bounds (grid %s)' % (goal, status.shape)
+        if status[goal] == RegionGrid.OCCUPIED:
+            return 'goal Region %s is inside an obstacle' % (goal,)
+        if inflated[goal]:
+            return 'goal Region %s is within the quadrotor radius of an obstacle' % (goal,)
+        if status[goal] == RegionGrid.UNKNOWN and allow is None:
+            return 'goal Region %s is Unknown and unknown space is not allowed' % (goal,)
+        return ''
+
+
+def main():
+    rospy.init_node('astar_planner')
+    AstarPlanner()
+    rospy.spin()

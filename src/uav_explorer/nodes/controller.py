@@ -1,0 +1,88 @@
+"""The `controller` node: the paper's P-controller with sigmoid scaling (§III-E) → cmd_vel."""
+import numpy as np
+import rospy
+from geometry_msgs.msg import Twist, Vector3
+from nav_msgs.msg import Odometry, Path
+
+from uav_explorer import controller, conversions
+from uav_explorer.nodes.common import Acknowledger
+
+
+class ControllerNode:
+    """Follows the newest plan; one command per control tick of sim time.
+
+    The command for tick t is computed from ground_truth/state at t and the newest plan; a plan
+    that arrives while the sim waits at t (the planner publishes on the grid of t) recomputes the
+    command of t, so the sim always applies the same command whatever the message order.
+
+    ROS Parameters:
+        ~rate (float): [Hz] control ticks (20), on state stamps that are multiples of 1/rate.
+        ~v_max (float): [m/s] (2.0). ~lookahead (float): [m] (1.0). ~gain (float): [1/s] (1.0).
+        ~step (float): [m] path densification (0.05). ~goal_tolerance (float): [m] (0.15).
+        ~yaw_mode (str): 'hold' (default) or 'travel' (turn toward the direction of travel).
+        ~yaw_gain (float): [1/s] (1.0). ~max_yaw_rate (float): [rad/s] (1.0).
+        ~lockstep (bool): acknowledge on `processed` (true).
+
+    Subscribed Topics:
+        plan (nav_msgs/Path); ground_truth/state (nav_msgs/Odometry).
+
+    Published Topics:
+        cmd_vel (geometry_msgs/Twist): linear in the yaw-aligned frame; processed.
+    """
+
+    def __init__(self):
+        p = lambda name, default: rospy.get_param('~' + name, default)  # noqa: E731
+        self.period = int(round(1e9 / float(p('rate', 20.0))))
+        self.step = float(p('step', 0.05))
+        self.follower = controller.PathFollower(v_max=float(p('v_max', 2.0)), lookahead=float(p('lookahead', 1.0)),
+                                                gain=float(p('gain', 1.0)),
+                                                goal_tolerance=float(p('goal_tolerance', 0.15)))
+        self.yaw_mode = p('yaw_mode', 'hold')
+        self.yaw_gain = float(p('yaw_gain', 1.0))
+        self.max_yaw_rate = float(p('max_yaw_rate', 1.0))
+        self.path = None
+        self.plan_stamp = 0
+        self.tick = None       # (stamp, position, yaw) of the newest control tick
+        self.hold_yaw = None
+        self.commands = 0
+        self.pub = rospy.Publisher('cmd_vel', Twist, queue_size=None, tcp_nodelay=True)
+        self.plan_sub = rospy.Subscriber('plan', Path, self.on_plan, queue_size=None, tcp_nodelay=True)
+        self.state_sub = rospy.Subscriber('ground_truth/state', Odometry, self.on_state, queue_size=None,
+                                          tcp_nodelay=True)
+        self.ack = Acknowledger([self.plan_sub, self.state_sub], upstream='nbv_planner',
+                                enabled=bool(p('lockstep', True)))
+
+    def on_plan(self, msg):
+        points = conversions.path_points(msg)
+        self.path = controller.densify(points, self.step) if len(points) else None
+        self.follower.reset()
+        self.plan_stamp = conversions.stamp_ns(msg.header.stamp)
+        if self.tick is not None:
+            self.command()
+        self.ack.ack(consumed_ns=self.plan_stamp, commands=self.commands)
+
+    def on_state(self, msg):
+        ns = conversions.stamp_ns(msg.header.stamp)
+        if ns % self.period == 0:
+            self.tick = (ns, conversions.odometry_position(msg), conversions.odometry_yaw(msg))
+            if self.hold_yaw is None:
+                self.hold_yaw = self.tick[2]
+            self.command()
+        self.ack.ack(ns, commands=self.commands)
+
+    def command(self):
+        _, pos, yaw = self.tick
+        if self.path is None:
+            return
+        v, _ = self.follower.command(self.path, pos)
+        wz = controller.yaw_rate(yaw, v, mode=self.yaw_mode, hold_yaw=self.hold_yaw, k=self.yaw_gain,
+                                 max_rate=self.max_yaw_rate)
+        lin = controller.world_to_yaw_frame(v, yaw)
+        self.pub.publish(Twist(linear=Vector3(*lin), angular=Vector3(0.0, 0.0, float(wz))))
+        self.commands += 1
+
+
+def main():
+    rospy.init_node('controller')
+    ControllerNode()
+    rospy.spin()

@@ -1,0 +1,166 @@
+"""The `occupancy_grid` node: the paper's two-level grid (Cells and Regions), frontiers, coverage."""
+import numpy as np
+import rospy
+import tf2_ros
+from geometry_msgs.msg import Point
+from sensor_msgs.msg import PointCloud2
+from std_msgs.msg import ColorRGBA
+from visualization_msgs.msg import Marker, MarkerArray
+
+from uav_explorer import conversions
+from uav_explorer.grid import OccupancyGrid
+from uav_explorer.msg import Coverage, RegionGrid
+from uav_explorer.nodes.common import Acknowledger, fatal, load_world_or_exit, lookup_transform
+
+COLORS = {'occupied': ColorRGBA(0.2, 0.4, 1.0, 0.35), 'frontier': ColorRGBA(1.0, 0.5, 0.0, 0.6),
+          'inflated': ColorRGBA(0.8, 0.1, 0.1, 0.15)}
+
+
+class OccupancyGridNode:
+    """Integrates every cloud into the Cell grid and publishes the Region grid for the planners.
+
+    Each cloud is ray-cast from the sensor origin at its stamp (~sensor_frame via tf2): hits are
+    occupied, the Cells on the way free, and beams without return (the cloud's `ret` = 0) free up
+    to ~clear_range. Bounds come from the world file.
+
+    ROS Parameters:
+        ~world (str): world name or path; its bounds are the grid's ('single_target').
+        ~cell_resolution (float): [m] (0.1). ~region_resolution (float): [m] (0.5), a multiple of it.
+        ~update (str): 'logodds' (default, Bayesian) or 'counts' (the paper's thresholds).
+        ~sensor_model/{hit, miss, min, max} (float): log-odds update (0.7, 0.4, 0.12, 0.97).
+        ~occupied_threshold (float): a Cell is occupied above this probability (0.5).
+        ~counts/{hits, misses} (int): thresholds of the 'counts' update (1, 1).
+        ~region/{occupied_min (int), free_fraction (float)}: a Region is Occupied with at least
+            occupied_min occupied Cells (2), else Free with at least free_fraction free Cells (0.25).
+        ~frontier_method (str): 'canny' (the paper's, per z-slice with OpenCV) or 'neighbour'.
+        ~quadrotor_radius (float): [m] occupied space is inflated by it for planning (0.25);
+            ~inflation_margin (float): [m] added to it (0.1).
+        ~clear_range (float): [m] how far a beam without return clears (10).
+        ~grid_period (float): [s] sim time between Region grid and coverage messages (0.25), a
+            multiple of the sim's sync period; ~marker_period (float): [s] of the markers (1.0).
+        ~frame_id (str): 'world'. ~sensor_frame (str): 'laser0_frame'. ~tf_timeout (float): [s] 0.5.
+        ~lockstep (bool): acknowledge on `processed` (true).
+
+    Subscribed Topics:
+        cloud (sensor_msgs/PointCloud2): from laser_to_cloud.
+
+    Published Topics:
+        region_grid (uav_explorer/RegionGrid): status, frontier and inflation bits of every Region.
+        coverage (uav_explorer/Coverage): mesh_coverage and cell_coverage (DESIGN.md §5), counters.
+        region_markers (visualization_msgs/MarkerArray): occupied, frontier and inflated Regions.
+        processed (uav_explorer/Processed).
+
+    Counters (in `coverage`): scans, skipped_points (NaN, outside the bounds, clouds without a
+    transform count all their points).
+    """
+
+    def __init__(self):
+        self.world = load_world_or_exit()
+        p = lambda name, default: rospy.get_param('~' + name, default)  # noqa: E731
+        try:
+            self.grid = OccupancyGrid(
+                self.world.bounds_min, self.world.bounds_max, cell_res=float(p('cell_resolution', 0.1)),
+                region_res=float(p('region_resolution', 0.5)), update=p('update', 'logodds'),
+                hit=float(p('sensor_model/hit', 0.7)), miss=float(p('sensor_model/miss', 0.4)),
+                clamp_min=float(p('sensor_model/min', 0.12)), clamp_max=float(p('sensor_model/max', 0.97)),
+                occupied_threshold=float(p('occupied_threshold', 0.5)), count_hits=int(p('counts/hits', 1)),
+                count_misses=int(p('counts/misses', 1)), region_occupied_min=int(p('region/occupied_min', 2)),
+                region_free_fraction=float(p('region/free_fraction', 0.25)))
+            self.method = p('frontier_method', 'canny')
+            if self.method not in ('canny', 'neighbour'):
+                raise ValueError("~frontier_method must be 'canny' or 'neighbour', got %r" % self.method)
+        except (ValueError, TypeError) as e:
+            fatal('bad parameter: %s' % e)
+        self.radius = float(p('quadrotor_radius', 0.25))
+        self.margin = float(p('inflation_margin', 0.1))
+        self.clear_range = float(p('clear_range', 10.0))
+        self.grid_period = int(round(float(p('grid_period', 0.25)) * 1e9))
+        self.marker_period = int(round(float(p('marker_period', 1.0)) * 1e9))
+        self.frame_id = p('frame_id', 'world')
+        self.sensor_frame = p('sensor_frame', 'laser0_frame')
+        self.tf_timeout = float(p('tf_timeout', 0.5))
+        self.skipped_points = 0
+        self.next_markers = 0
+        self.buffer = tf2_ros.Buffer(cache_time=rospy.Duration(30.0))
+        self.listener = tf2_ros.TransformListener(self.buffer)
+        self.grid_pub = rospy.Publisher('region_grid', RegionGrid, queue_size=None, latch=True, tcp_nodelay=True)
+        self.coverage_pub = rospy.Publisher('coverage', Coverage, queue_size=None, latch=True)
+        self.marker_pub = rospy.Publisher('region_markers', MarkerArray, queue_size=None)
+        self.sub = rospy.Subscriber('cloud', PointCloud2, self.on_cloud, queue_size=None, buff_size=2 ** 22,
+                                    tcp_nodelay=True)
+        self.ack = Acknowledger([self.sub], enabled=bool(p('lockstep', True)))
+
+    def on_cloud(self, msg):
+        ns = conversions.stamp_ns(msg.header.stamp)
+        produced = None
+        try:
+            self.integrate(msg)
+            if ns % self.grid_period == 0:
+                self.publish(ns)
+                produced = ns
+        finally:
+            self.ack.ack(ns, produced_ns=produced)
+
+    def integrate(self, msg):
+        try:
+            points, returned = conversions.cloud_arrays(msg)
+        except ValueError as e:
+            rospy.logwarn_throttle(5.0, 'occupancy_grid: malformed cloud skipped: %s' % e)
+            return
+        try:
+            tf = lookup_transform(self.buffer, self.frame_id, self.sensor_frame, msg.header.stamp, self.tf_timeout)
+        except tf2_ros.TransformException as e:
+            self.skipped_points += len(points)
+            rospy.logwarn_throttle(5.0, 'occupancy_grid: cloud at %.3f s skipped, no sensor transform: %s'
+                                   % (msg.header.stamp.to_sec(), e))
+            return
+        origin = conversions.transform_to_matrix(tf)[:3, 3]
+        finite = np.all(np.isfinite(points), axis=1)
+        hits = points[finite & returned]
+        ends = points[finite & ~returned]
+        if len(ends):
+            d = ends - origin
+            ends = origin + d * (self.clear_range / np.maximum(np.linalg.norm(d, axis=1), 1e-9))[:, None]
+        before = self.grid.outside_points
+        self.grid.integrate(origin, hits, ends)
+        bad = int((~finite).sum()) + self.grid.outside_points - before
+        if bad:
+            self.skipped_points += bad
+            rospy.logwarn_throttle(10.0, 'occupancy_grid: %d points skipped so far (NaN or outside the bounds)'
+                                   % self.skipped_points)
+
+    def publish(self, ns):
+        data, (nx, ny, nz) = self.grid.to_message_arrays(method=self.method, radius=self.radius, margin=self.margin)
+        status = (data & RegionGrid.STATUS_MASK).reshape(nx, ny, nz)
+        front = ((data & RegionGrid.FRONTIER) > 0).reshape(nx, ny, nz)
+        inflated = ((data & RegionGrid.INFLATED) > 0).reshape(nx, ny, nz)
+        regions = self.grid.regions
+        self.grid_pub.publish(RegionGrid(header=conversions.header(ns, self.frame_id), origin=Point(*regions.lo),
+                                         resolution=regions.res, nx=nx, ny=ny, nz=nz, data=data.tobytes()))
+        self.coverage_pub.publish(Coverage(
+            header=conversions.header(ns, self.frame_id), mesh_coverage=self.grid.mesh_coverage(),
+            cell_coverage=self.grid.cell_coverage(), frontier_regions=int(front.sum()),
+            occupied_regions=int((status == RegionGrid.OCCUPIED).sum()),
+            free_regions=int((status == RegionGrid.FREE).sum()), scans=self.grid.scans,
+            skipped_points=self.skipped_points))
+        if ns >= self.next_markers and self.marker_pub.get_num_connections() > 0:
+            self.next_markers = ns + self.marker_period
+            self.marker_pub.publish(self.markers(ns, status, front, inflated))
+
+    def markers(self, ns, status, front, inflated):
+        out = MarkerArray()
+        centers = self.grid.region_centers()
+        for i, (name, mask) in enumerate((('occupied', status == RegionGrid.OCCUPIED), ('frontier', front),
+                                          ('inflated', inflated))):
+            m = Marker(header=conversions.header(ns, self.frame_id), ns=name, id=i, type=Marker.CUBE_LIST,
+                       action=Marker.ADD, pose=conversions.pose_msg((0, 0, 0)), color=COLORS[name])
+            m.scale.x = m.scale.y = m.scale.z = self.grid.regions.res * (0.9 if name == 'frontier' else 1.0)
+            m.points = [Point(*c) for c in centers[mask]]
+            out.markers.append(m)
+        return out
+
+
+def main():
+    rospy.init_node('occupancy_grid')
+    OccupancyGridNode()
+    rospy.spin()

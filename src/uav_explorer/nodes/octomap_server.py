@@ -1,0 +1,267 @@
+"""The `octomap_server` node: octomap_server's interface, in Python over the OctoMap library."""
+import os
+import tempfile
+import threading
+
+import numpy as np
+import octomap
+import rospy
+import tf2_ros
+from geometry_msgs.msg import Point
+from nav_msgs.msg import OccupancyGrid
+from sensor_msgs.msg import PointCloud2
+from std_msgs.msg import ColorRGBA
+from std_srvs.srv import Empty, EmptyResponse
+from visualization_msgs.msg import Marker, MarkerArray
+
+from uav_explorer import conversions, mapviz, scoring
+from uav_explorer.msg import Processed  # noqa: F401 (message package must be importable)
+from uav_explorer.nodes.common import Acknowledger, load_world_or_exit, lookup_transform
+from uav_explorer.octomap_merge import MergedInserter
+from uav_explorer.srv import BoundingBoxQuery, BoundingBoxQueryResponse, SaveMap, SaveMapResponse
+
+TREE_DEPTH = 16
+
+
+class OctomapServer:
+    """Builds an OctoMap from clouds, as octomap_server does, and publishes and saves it.
+
+    Every cloud is inserted by ray casting from the sensor origin at the cloud's stamp (the
+    origin of ~sensor_frame, looked up with tf2): hits mark their voxel occupied and the voxels
+    on the way free; points of the cloud's `ret` = 0 (beams that met nothing, see laser_to_cloud)
+    and hits beyond sensor_model/max_range clear free space only. Insertions of ~insert_batch
+    consecutive scans are merged exactly (uav_explorer.octomap_merge): the map equals inserting
+    each scan on its own, at a fraction of the cost; the map is always flushed before it is
+    published or saved.
+
+    ROS Parameters (octomap_server's names and defaults, plus ours below the line):
+        ~resolution (float): [m] voxel edge (0.05).
+        ~frame_id (str): the map frame ('world').
+        ~sensor_model/max_range (float): [m] beams are inserted up to here (-1: whole beam).
+        ~sensor_model/hit, ~sensor_model/miss (float): 0.7, 0.4.
+        ~sensor_model/min, ~sensor_model/max (float): clamping 0.12, 0.97.
+        ~occupancy_min_z, ~occupancy_max_z (float): [m] voxels shown and projected (-inf, inf).
+        ~latch (bool): latch the map topics (false).
+        ~color_factor (float): 0.8, hue range of the height colouring.
+        ---
+        ~sensor_frame (str): the frame whose origin is the sensor ('laser0_frame').
+        ~bbx_min, ~bbx_max (list of 3 float): [m] only voxels inside are updated; unset, the bounds
+            of ~world if that is set (mapping.launch sets it), else unbounded.
+        ~clear_range (float): [m] how far a beam without return clears when max_range is -1 (10).
+        ~publish_period (float): [s] of sim time between map publications, at its multiples (1.0);
+            0 = every scan.
+        ~insert_batch (int): scans merged per tree update (20); 1 = each scan on its own.
+        ~tf_timeout (float): [s] wall time to wait for a cloud's sensor transform (0.5).
+        ~lockstep (bool): acknowledge each cloud on `processed` (true).
+
+    Subscribed Topics:
+        cloud_in (sensor_msgs/PointCloud2): remapped to laser_to_cloud's `cloud` in mapping.launch.
+
+    Published Topics:
+        occupied_cells_vis_array (visualization_msgs/MarkerArray): one CUBE_LIST per tree depth,
+            height-coloured; octomap_point_cloud_centers (sensor_msgs/PointCloud2);
+        projected_map (nav_msgs/OccupancyGrid); processed (uav_explorer/Processed).
+
+    Services:
+        ~save_map (uav_explorer/SaveMap): write a .bt to `path` (temp file + rename); failure
+            returns success false with the reason, and the map is kept.
+        ~reset (std_srvs/Empty): clear the map.
+        ~clear_bbx (uav_explorer/BoundingBoxQuery): set every voxel in the box free.
+
+    Counters (logged, throttled): skipped_clouds (no transform, malformed), nonfinite_points.
+    """
+
+    def __init__(self):
+        p = lambda name, default: rospy.get_param('~' + name, default)  # noqa: E731
+        self.res = float(p('resolution', 0.05))
+        self.frame_id = p('frame_id', 'world')
+        self.sensor_frame = p('sensor_frame', 'laser0_frame')
+        self.max_range = float(p('sensor_model/max_range', -1.0))
+        self.clear_range = float(p('clear_range', 10.0))
+        self.z_range = (float(p('occupancy_min_z', -np.inf)), float(p('occupancy_max_z', np.inf)))
+        self.color_factor = float(p('color_factor', 0.8))
+        self.publish_period = int(round(float(p('publish_period', 1.0)) * 1e9))
+        self.tf_timeout = float(p('tf_timeout', 0.5))
+        bbx = (p('bbx_min', None), p('bbx_max', None))
+        if any(b is None for b in bbx) and rospy.has_param('~world'):
+            w = load_world_or_exit()
+            bbx = (w.bounds_min, w.bounds_max)
+        self.bbx = None if any(b is None for b in bbx) else tuple(np.array(b, dtype=np.float64) for b in bbx)
+        self.tree = octomap.OcTree(self.res)
+        self.tree.setProbHit(float(p('sensor_model/hit', 0.7)))
+        self.tree.setProbMiss(float(p('sensor_model/miss', 0.4)))
+        self.tree.setClampingThresMin(float(p('sensor_model/min', 0.12)))
+        self.tree.setClampingThresMax(float(p('sensor_model/max', 0.97)))
+        self.batch = max(1, int(p('insert_batch', 20)))
+        self.inserter = self._new_inserter()
+        # clouds and services run on different threads; the tree is not thread-safe
+        self.lock = threading.RLock()
+        self.skipped_clouds = 0
+        self.nonfinite_points = 0
+        self.latch = latch = bool(p('latch', False))
+        self.buffer = tf2_ros.Buffer(cache_time=rospy.Duration(30.0))
+        self.listener = tf2_ros.TransformListener(self.buffer)
+        self.marker_pub = rospy.Publisher('occupied_cells_vis_array', MarkerArray, queue_size=None, latch=latch)
+        self.centers_pub = rospy.Publisher('octomap_point_cloud_centers', PointCloud2, queue_size=None, latch=latch)
+        self.map_pub = rospy.Publisher('projected_map', OccupancyGrid, queue_size=None, latch=latch)
+        self.sub = rospy.Subscriber('cloud_in', PointCloud2, self.on_cloud, queue_size=None, buff_size=2 ** 22,
+                                    tcp_nodelay=True)
+        rospy.Service('~save_map', SaveMap, self.on_save)
+        rospy.Service('~reset', Empty, self.on_reset)
+        rospy.Service('~clear_bbx', BoundingBoxQuery, self.on_clear_bbx)
+        self.ack = Acknowledger([self.sub], enabled=bool(p('lockstep', True)))
+
+    def _new_inserter(self):
+        lo, hi = self.bbx if self.bbx is not None else (None, None)
+        return MergedInserter(self.tree, batch=self.batch, max_range=self.max_range, lo=lo, hi=hi)
+
+    def on_cloud(self, msg):
+        ns = conversions.stamp_ns(msg.header.stamp)
+        try:
+            with self.lock:
+                self.insert(msg)
+                if self.publish_period <= 0 or ns % self.publish_period == 0:
+                    self.publish(ns)
+        finally:
+            self.ack.ack(ns)
+
+    def insert(self, msg):
+        try:
+            points, returned = conversions.cloud_arrays(msg)
+            tf = lookup_transform(self.buffer, self.frame_id, self.sensor_frame, msg.header.stamp, self.tf_timeout)
+            if msg.header.frame_id != self.frame_id:
+                cloud_tf = lookup_transform(self.buffer, self.frame_id, msg.header.frame_id, msg.header.stamp,
+                                            self.tf_timeout)
+                points = points @ conversions.transform_to_matrix(cloud_tf)[:3, :3].T \
+                    + conversions.transform_to_matrix(cloud_tf)[:3, 3]
+        except (ValueError, tf2_ros.TransformException) as e:
+            self.skipped_clouds += 1
+            rospy.logwarn_throttle(5.0, 'octomap_server: cloud at %.3f s skipped (%s); %d so far'
+                                   % (msg.header.stamp.to_sec(), e, self.skipped_clouds))
+            return
+        origin = conversions.transform_to_matrix(tf)[:3, 3]
+        finite = np.all(np.isfinite(points), axis=1)
+        if not finite.all():
+            self.nonfinite_points += int((~finite).sum())
+            rospy.logwarn_throttle(10.0, 'octomap_server: %d non-finite points skipped so far' % self.nonfinite_points)
+        hits = points[finite & returned]
+        ends = points[finite & ~returned]
+        if len(ends):
+            reach = self.max_range if self.max_range > 0 else self.clear_range
+            d = ends - origin
+            ends = origin + d * (reach / np.maximum(np.linalg.norm(d, axis=1), 1e-9))[:, None]
+        self.inserter.add_scan(origin, hits, ends)
+
+    def occupied(self):
+        """(N, 3) occupied voxel centres at the map resolution (after a flush)."""
+        return self.inserter.occupied_centers()  # from the inserter's exact mirror: ms, not a leaf walk
+
+    def publish(self, ns):
+        # As octomap_server: build only what somebody listens to (or what is latched).
+        wanted = [self.latch or pub.get_num_connections() > 0
+                  for pub in (self.marker_pub, self.centers_pub, self.map_pub)]
+        if not any(wanted):
+            return
+        centers = self.occupied()
+        zmin, zmax = self.z_range
+        shown = centers[(centers[:, 2] >= zmin) & (centers[:, 2] <= zmax)]
+        h = conversions.header(ns, self.frame_id)
+        if wanted[0]:
+            self.marker_pub.publish(self.markers(h, shown))
+        if wanted[1]:
+            self.centers_pub.publish(conversions.cloud(ns, self.frame_id, centers, np.ones(len(centers), bool)))
+        if wanted[2]:
+            self.map_pub.publish(self.projected(ns, centers))
+
+    def markers(self, h, shown):
+        markers = MarkerArray()
+        for depth in range(TREE_DEPTH + 1):
+            m = Marker(header=h, ns='map', id=depth, type=Marker.CUBE_LIST, pose=conversions.pose_msg((0, 0, 0)))
+            size = self.res * 2 ** (TREE_DEPTH - depth)
+            m.scale.x = m.scale.y = m.scale.z = size
+            if depth == TREE_DEPTH and len(shown):
+                m.action = Marker.ADD
+                m.points = [Point(*c) for c in shown]
+                lo = shown[:, 2].min()
+                hi = shown[:, 2].max()
+                m.colors = [ColorRGBA(r, g, b, 1.0) for r, g, b in
+                            mapviz.height_colors(shown[:, 2], lo, hi, self.color_factor)]
+            else:
+                m.action = Marker.DELETE
+            markers.markers.append(m)
+        return markers
+
+    def projected(self, ns, centers):
+        free = np.asarray(self.tree.extractPointCloud()[1]).reshape(-1, 3)
+        if self.bbx is not None:
+            lo, hi = self.bbx
+        else:
+            both = np.vstack([centers, free]) if len(free) else centers
+            lo, hi = (both.min(axis=0), both.max(axis=0) + self.res) if len(both) else (np.zeros(3), np.ones(3))
+        grid = mapviz.project(centers, free, lo, hi, self.res, *self.z_range)
+        msg = OccupancyGrid(header=conversions.header(ns, self.frame_id))
+        msg.info.map_load_time = msg.header.stamp
+        msg.info.resolution = self.res
+        msg.info.height, msg.info.width = grid.shape
+        msg.info.origin = conversions.pose_msg((lo[0], lo[1], 0.0))
+        msg.data = grid.ravel().tolist()
+        return msg
+
+    def on_save(self, req):
+        with self.lock:
+            return self.save(req)
+
+    def save(self, req):
+        path = os.path.abspath(os.path.expanduser(req.path))
+        folder = os.path.dirname(path)
+        if not req.path or not os.path.isdir(folder):
+            return SaveMapResponse(False, 'cannot save to %r: no such directory %s' % (req.path, folder))
+        try:
+            fd, tmp = tempfile.mkstemp(prefix='.map-', suffix='.bt', dir=folder)
+            os.close(fd)
+        except OSError as e:
+            return SaveMapResponse(False, 'cannot write in %s: %s' % (folder, e))
+        full = tmp[:-3] + '.ot'
+        try:
+            # writeBinary turns a tree into its max-likelihood map in place; the live map keeps its
+            # log-odds by writing the full tree and converting a copy.
+            if not self.inserter.save(full):
+                raise OSError('the OctoMap library could not write the file')
+            copy = scoring.read_tree(full)
+            if not copy.writeBinary(tmp.encode()):
+                raise OSError('the OctoMap library could not write the file')
+            os.replace(tmp, path)
+        except (OSError, ValueError) as e:
+            return SaveMapResponse(False, 'cannot save %s: %s' % (path, e))
+        finally:
+            for f in (tmp, full):
+                if os.path.exists(f):
+                    os.unlink(f)
+        rospy.loginfo('octomap_server: map saved to %s (%d leaves)', path, self.tree.getNumLeafNodes())
+        return SaveMapResponse(True, 'saved %s' % path)
+
+    def on_reset(self, _req):
+        with self.lock:
+            return self.reset()
+
+    def reset(self):
+        self.inserter.clear()
+        rospy.loginfo('octomap_server: map reset')
+        return EmptyResponse()
+
+    def on_clear_bbx(self, req):
+        with self.lock:
+            return self.clear_bbx(req)
+
+    def clear_bbx(self, req):
+        lo = np.array([req.min.x, req.min.y, req.min.z])
+        hi = np.array([req.max.x, req.max.y, req.max.z])
+        n = self.inserter.clear_box(lo, hi)
+        rospy.loginfo('octomap_server: cleared %d voxels in %s..%s', n, lo.tolist(), hi.tolist())
+        return BoundingBoxQueryResponse()
+
+
+def main():
+    rospy.init_node('octomap_server')
+    OctomapServer()
+    rospy.spin()

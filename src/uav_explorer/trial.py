@@ -1,0 +1,80 @@
+"""A trial directory (DESIGN.md §6): atomic files, the summary, refusing to overwrite. ROS-free."""
+import csv
+import io
+import json
+import os
+import tempfile
+
+#: The columns of coverage.csv, in order (sim time, then every metric of DESIGN.md §5).
+COLUMNS = ('t', 'mesh_coverage', 'cell_coverage', 'surface_completeness', 'target_completeness',
+           'surface_accuracy', 'occupied_voxels', 'collisions', 'path_length_m', 'replans')
+METRICS = ('mesh_coverage', 'cell_coverage', 'surface_completeness', 'target_completeness', 'surface_accuracy',
+           'collisions', 'path_length_m', 'replans', 'wall_s', 'rtf')
+
+
+class TrialExists(RuntimeError):
+    """The output directory already holds a complete trial."""
+
+
+def write_atomic(path, text):
+    """Writes text to path through a temporary file in the same folder and a rename."""
+    folder = os.path.dirname(os.path.abspath(path))
+    fd, tmp = tempfile.mkstemp(prefix='.' + os.path.basename(path) + '.', dir=folder)
+    try:
+        with os.fdopen(fd, 'w') as f:
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def read_summary(folder):
+    """The summary.json of a trial directory, or None if there is none (or it is unreadable)."""
+    try:
+        with open(os.path.join(folder, 'summary.json')) as f:
+            return json.load(f)
+    except (OSError, ValueError):
+        return None
+
+
+def is_complete(folder):
+    s = read_summary(folder)
+    return bool(s) and s.get('status') == 'ok'
+
+
+def prepare(folder, overwrite=False):
+    """Creates the trial directory; refuses one that holds a complete trial unless overwrite.
+
+    Raises:
+        TrialExists: a complete trial is there and overwrite is False.
+        OSError: the directory cannot be created or written.
+    """
+    if is_complete(folder) and not overwrite:
+        raise TrialExists('%s already holds a complete trial (summary.json status ok); pass overwrite:=true '
+                          'to replace it' % folder)
+    os.makedirs(folder, exist_ok=True)
+    probe = tempfile.NamedTemporaryFile(dir=folder, prefix='.probe-')
+    probe.close()
+
+
+def csv_text(rows):
+    """coverage.csv text of rows (dicts with COLUMNS keys)."""
+    out = io.StringIO()
+    w = csv.DictWriter(out, fieldnames=COLUMNS, extrasaction='ignore', lineterminator='\n')
+    w.writeheader()
+    for r in rows:
+        w.writerow({k: ('%.6g' % v if isinstance(v, float) else v) for k, v in r.items()})
+    return out.getvalue()
+
+
+def summary(status, reason, info, metrics):
+    """The summary.json dict: status ('ok' or 'failed'), reason, the trial's settings and metrics."""
+    out = {'status': status, 'reason': reason}
+    out.update(info)
+    out.update({k: metrics.get(k) for k in METRICS})
+    out.update({k: v for k, v in metrics.items() if k not in out})
+    return out

@@ -1,0 +1,100 @@
+#!/usr/bin/env python3
+"""rostest checker for mapping.launch: climb and spin, save the map, read it back with bt2vrml
+(an outside reader), >= 90 % of its occupied voxels within 0.15 m of a true surface, and
+mesh_coverage grows."""
+import os
+import re
+import subprocess
+import tempfile
+import threading
+import time
+import unittest
+
+import numpy as np
+import rospy
+import rostest
+from geometry_msgs.msg import Twist
+from nav_msgs.msg import Odometry
+from scipy.spatial import cKDTree
+
+from uav_explorer import scoring, world
+from uav_explorer.msg import Coverage
+from uav_explorer.srv import SaveMap
+
+
+def vrml_voxels(path):
+    """Centres of the voxels bt2vrml wrote (one `translation x y z` per occupied voxel)."""
+    with open(path) as f:
+        text = f.read()
+    found = re.findall(r'translation\s+(-?[\d.eE+-]+)\s+(-?[\d.eE+-]+)\s+(-?[\d.eE+-]+)', text)
+    return np.array(found, dtype=np.float64).reshape(-1, 3)
+
+
+class MappingCheck(unittest.TestCase):
+    def setUp(self):
+        self.lock = threading.Lock()
+        self.t = 0.0
+        self.coverage = []
+        self.cmd = rospy.Publisher('cmd_vel', Twist, queue_size=10)
+        rospy.Subscriber('ground_truth/state', Odometry, self.on_state, queue_size=None)
+        rospy.Subscriber('coverage', Coverage, self.on_coverage, queue_size=None)
+
+    def on_state(self, msg):
+        t = msg.header.stamp.to_sec()
+        cmd = Twist()
+        if t < 4.0:
+            cmd.linear.z = 0.4          # climb from the floor to ~1.8 m
+        elif t < 16.0:
+            cmd.angular.z = 0.6         # spin on the spot
+            cmd.linear.z = -0.05 if t < 10 else 0.05
+        with self.lock:
+            self.t = t
+        if t < 16.0:
+            self.cmd.publish(cmd)
+
+    def on_coverage(self, msg):
+        with self.lock:
+            self.coverage.append((msg.header.stamp.to_sec(), msg.mesh_coverage))
+
+    def wait_sim(self, t, wall_timeout):
+        end = time.monotonic() + wall_timeout
+        while time.monotonic() < end and not rospy.is_shutdown():
+            with self.lock:
+                if self.t >= t:
+                    return
+            time.sleep(0.1)
+        self.fail('sim time did not reach %.1f s' % t)
+
+    def test_saved_map_is_on_true_surfaces_and_coverage_grows(self):
+        self.wait_sim(18.0, 240)
+        folder = tempfile.mkdtemp(prefix='uav_explorer_mapping_')
+        bt = os.path.join(folder, 'map.bt')
+        rospy.wait_for_service('octomap_server/save_map', 30)
+        save = rospy.ServiceProxy('octomap_server/save_map', SaveMap)
+        bad = save(os.path.join(folder, 'no', 'such', 'dir', 'map.bt'))
+        self.assertFalse(bad.success)
+        self.assertIn('no such directory', bad.message)
+        self.assertTrue(save(bt).success)
+        subprocess.run(['bt2vrml', bt], check=True, capture_output=True, timeout=120)
+        wrl = bt + '.wrl'  # bt2vrml writes next to its input
+        voxels = vrml_voxels(wrl)
+        self.assertGreater(len(voxels), 2000, 'bt2vrml read %d voxels' % len(voxels))
+        w = world.load_world(rospy.get_param('~world'))
+        samples = scoring.sample_surfaces(w, density=2500.0, seed=0)[0]
+        d, _ = cKDTree(samples).query(voxels)
+        near = float(np.mean(d < 0.15))
+        rospy.loginfo('check_mapping: %d voxels read by bt2vrml, %.1f %% within 0.15 m of a true surface',
+                      len(voxels), 100 * near)
+        self.assertGreaterEqual(near, 0.90)
+        with self.lock:
+            cov = list(self.coverage)
+        self.assertGreater(len(cov), 10)
+        early = [c for t, c in cov if t <= 3.0]
+        self.assertTrue(early)
+        self.assertGreater(cov[-1][1], early[0] + 0.1, 'mesh_coverage %s -> %s' % (early[0], cov[-1][1]))
+        self.assertTrue(all(b >= a - 0.02 for (_, a), (_, b) in zip(cov, cov[1:])))
+
+
+if __name__ == '__main__':
+    rospy.init_node('check_mapping')
+    rostest.rosrun('uav_explorer', 'check_mapping', MappingCheck)
