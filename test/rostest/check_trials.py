@@ -1,0 +1,73 @@
+#!/usr/bin/env python3
+"""rostest checker: one short trial per strategy writes a valid trial directory — summary.json with
+status ok, coverage.csv with >= 1 row per sim second and rising coverage, a map.bt that Debian's
+octomap-tools read — with zero collisions. Also: an unknown strategy is refused with the list."""
+import csv
+import json
+import os
+import socket
+import subprocess
+import tempfile
+import unittest
+
+import rospy
+import rostest
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(('127.0.0.1', 0))
+        return s.getsockname()[1]
+
+
+def run_trial(out, timeout, **args):
+    port = free_port()
+    env = dict(os.environ, ROS_MASTER_URI='http://127.0.0.1:%d' % port)
+    cmd = ['roslaunch', '-p', str(port), 'uav_explorer', 'experiment.launch', 'out:=' + out]
+    cmd += ['%s:=%s' % kv for kv in args.items()]
+    return subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=timeout)
+
+
+class TrialsCheck(unittest.TestCase):
+    def test_every_strategy_writes_a_valid_trial(self):
+        duration = float(rospy.get_param('~duration', 60))
+        root = tempfile.mkdtemp(prefix='uav_explorer_trials_')
+        for strategy in rospy.get_param('~strategies'):
+            with self.subTest(strategy=strategy):
+                out = os.path.join(root, strategy)
+                proc = run_trial(out, 20 * duration + 120, strategy=strategy, duration=duration)
+                summary_path = os.path.join(out, 'summary.json')
+                self.assertTrue(os.path.isfile(summary_path), proc.stdout[-3000:])
+                with open(summary_path) as f:
+                    s = json.load(f)
+                rospy.loginfo('check_trials: %s: %s', strategy, json.dumps(s))
+                self.assertEqual(s['status'], 'ok', s.get('reason'))
+                self.assertEqual(s['strategy'], strategy)
+                self.assertEqual(s['collisions'], 0)
+                for key in ('mesh_coverage', 'cell_coverage', 'surface_completeness', 'target_completeness',
+                            'surface_accuracy', 'path_length_m', 'replans', 'wall_s', 'rtf'):
+                    self.assertIsNotNone(s[key], key)
+                with open(os.path.join(out, 'coverage.csv')) as f:
+                    rows = list(csv.DictReader(f))
+                self.assertGreaterEqual(len(rows), duration)
+                self.assertGreater(float(rows[-1]['mesh_coverage']), float(rows[0]['mesh_coverage']) + 0.1)
+                info = subprocess.run(['convert_octree', os.path.join(out, 'map.bt'),
+                                       os.path.join(out, 'map.ot')], capture_output=True, text=True, timeout=120)
+                self.assertEqual(info.returncode, 0, info.stdout + info.stderr)
+                self.assertTrue(os.path.getsize(os.path.join(out, 'map.ot')) > 10000)
+                # the same directory again is refused: no result is silently replaced
+                again = run_trial(out, 120, strategy=strategy, duration=duration)
+                self.assertIn('already holds a complete trial', again.stdout + again.stderr)
+
+    def test_an_unknown_strategy_is_refused_with_the_valid_names(self):
+        out = tempfile.mkdtemp(prefix='uav_explorer_bad_')
+        proc = run_trial(os.path.join(out, 't'), 120, strategy='zigzag', duration=10)
+        text = proc.stdout + proc.stderr
+        self.assertIn('zigzag', text)
+        self.assertIn('frontier_random', text)
+        self.assertIn('random_walk', text)
+
+
+if __name__ == '__main__':
+    rospy.init_node('check_trials')
+    rostest.rosrun('uav_explorer', 'check_trials', TrialsCheck)
