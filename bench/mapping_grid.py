@@ -95,8 +95,11 @@ def main():
     fine = raycast.GridSpec.from_bounds(*BOUNDS, res=0.05)
     t = {k: [] for k in ('update', 'scan01', 'scan005', 'trav005', 'status', 'recount', 'passable',
                          'canny', 'nb6', 'nb26')}
+    cpu = []
     for o, hits, clear in scans:
+        c0 = time.thread_time()
         _, ms = timed(grid.integrate, o, hits, clear)
+        cpu.append(1e3 * (time.thread_time() - c0))
         t['update'].append(ms)
         t['scan01'].append(timed(raycast.scan_cells, o, hits, clear, grid.cells)[1])
         t['scan005'].append(timed(raycast.scan_cells, o, hits, clear, fine)[1])
@@ -125,8 +128,9 @@ def main():
           'final cell_coverage %.3f, mesh_coverage %.3f'
           % (len(scans), ranges.min(), ranges.max(), np.median(ranges), n_clear,
              grid.cell_coverage(), grid.mesh_coverage()))
-    print('grid update per 1081-beam scan: %s (target <= 2 ms) [cell 0.1 m, %s, logodds]'
-          % (stats(t['update']), cells))
+    print('grid update per 1081-beam scan: %s (target <= 2 ms) [cell 0.1 m, %s, logodds; '
+          'CPU time median %.2f ms, load average %.2f]'
+          % (stats(t['update']), cells, np.median(cpu), os.getloadavg()[0]))
     print('  of which scan_cells (ray traversal + dedupe): %s (goal ~1.5 ms) [cell 0.1 m]' % stats(t['scan01']))
     print('  dedupe of %.0f raw entries per scan: scratch slots %s, np.unique %s (%.1fx) [cell 0.1 m]'
           % (np.median(k), stats(dd), stats(un), np.median(un) / np.median(dd)))

@@ -6,7 +6,7 @@ uint8 FREE = 1
 uint8 OCCUPIED = 2
 uint8 STATUS_MASK = 3
 uint8 FRONTIER = 4   # bit: a Free Region next to an Unknown one
-uint8 INFLATED = 8   # bit: within the quadrotor's radius of an Occupied Region (not plannable)
+uint8 INFLATED = 8   # bit: a Free Region whose centre is within radius + margin of an occupied Cell (not plannable)
 
 Header header                 # stamp: the newest scan included; frame_id: the map frame
 geometry_msgs/Point origin    # [m] min corner of Region (0, 0, 0)

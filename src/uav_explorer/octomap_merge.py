@@ -124,6 +124,9 @@ class MergedInserter:
         # The leaf log-odds mirrored in float32, as octomap computes them (NaN: unknown); only sound
         # when this inserter is the tree's only writer from empty.
         self._values = np.full(n, np.nan, np.float32) if tree.size() == 0 else None
+        # clamping bounds as octomap stores them (float32), for skipping updates that change nothing
+        self._l_min = np.float32(tree.getClampingThresMinLog())
+        self._l_max = np.float32(tree.getClampingThresMaxLog())
         LOG.debug('merged inserter on %r, batch %d', self.spec, self.batch)
 
     def scan_sets(self, origin, hits, clear_ends=None):
@@ -191,8 +194,14 @@ class MergedInserter:
         h, m = self._hits[touched], self._misses[touched]
         tree, n_updates = self.tree, 0
         hit_log, miss_log = tree.getProbHitLog(), tree.getProbMissLog()
+        vals = self._values
         for counts, other, log in ((m, h, miss_log), (h, m, hit_log)):
             pure = (counts > 0) & (other == 0)
+            if vals is not None:
+                # A voxel already clamped in the update's direction does not change (octomap itself
+                # returns early for it, after the tree descent we save): most free space, once seen.
+                v = vals[touched]
+                pure &= ~(v <= self._l_min) if log < 0 else ~(v >= self._l_max)
             cells, k = touched[pure], counts[pure]
             for value in np.unique(k):
                 sel = cells[k == value]

@@ -48,7 +48,7 @@ class AstarPlanner:
         self.grids = {}
         self.newest = None
         self.cond = threading.Condition()
-        rospy.Subscriber('region_grid', RegionGrid, self.on_grid, queue_size=None, buff_size=2 ** 20)
+        rospy.Subscriber('region_grid', RegionGrid, self.on_grid, queue_size=None)
         rospy.Service('plan_path', PlanPath, self.on_plan)
 
     def on_grid(self, msg):

@@ -71,8 +71,7 @@ class ExperimentMonitor:
         rospy.Subscriber('coverage', Coverage, self.on_coverage, queue_size=None)
         rospy.Subscriber('collisions', Collision, self.on_collision, queue_size=None)
         rospy.Subscriber('ground_truth/state', Odometry, self.on_state, queue_size=None)
-        rospy.Subscriber('octomap_point_cloud_centers', PointCloud2, self.on_centers, queue_size=None,
-                         buff_size=2 ** 24)
+        rospy.Subscriber('octomap_point_cloud_centers', PointCloud2, self.on_centers, queue_size=None)
         rospy.Subscriber('replans', UInt32, self.on_replans, queue_size=None)
         rospy.Subscriber('processed', Processed, self.on_processed, queue_size=None)
         rospy.on_shutdown(self.on_shutdown)

@@ -42,8 +42,7 @@ class LaserToCloud:
         self.buffer = tf2_ros.Buffer(cache_time=rospy.Duration(30.0))
         self.listener = tf2_ros.TransformListener(self.buffer)
         self.pub = rospy.Publisher('cloud', PointCloud2, queue_size=None, tcp_nodelay=True)
-        self.sub = rospy.Subscriber('scan', LaserScan, self.on_scan, queue_size=None, tcp_nodelay=True,
-                                    buff_size=2 ** 20)
+        self.sub = rospy.Subscriber('scan', LaserScan, self.on_scan, queue_size=None, tcp_nodelay=True)
         self.ack = Acknowledger([self.sub], enabled=bool(rospy.get_param('~lockstep', True)))
         self.skipped_scans = 0
         self.invalid_beams = 0

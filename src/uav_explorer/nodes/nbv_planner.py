@@ -88,7 +88,7 @@ class NbvPlanner:
         self.progress = (None, 0)
         self.replans = 0
         self.fell_back = False
-        self.sub = rospy.Subscriber('region_grid', RegionGrid, self.on_grid, queue_size=None, buff_size=2 ** 20,
+        self.sub = rospy.Subscriber('region_grid', RegionGrid, self.on_grid, queue_size=None,
                                     tcp_nodelay=True)
         self.ack = Acknowledger([self.sub], upstream='occupancy_grid', clocked=False,
                                 enabled=bool(p('lockstep', True)))

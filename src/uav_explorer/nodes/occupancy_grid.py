@@ -86,7 +86,7 @@ class OccupancyGridNode:
         self.grid_pub = rospy.Publisher('region_grid', RegionGrid, queue_size=None, latch=True, tcp_nodelay=True)
         self.coverage_pub = rospy.Publisher('coverage', Coverage, queue_size=None, latch=True)
         self.marker_pub = rospy.Publisher('region_markers', MarkerArray, queue_size=None)
-        self.sub = rospy.Subscriber('cloud', PointCloud2, self.on_cloud, queue_size=None, buff_size=2 ** 22,
+        self.sub = rospy.Subscriber('cloud', PointCloud2, self.on_cloud, queue_size=None,
                                     tcp_nodelay=True)
         self.ack = Acknowledger([self.sub], enabled=bool(p('lockstep', True)))
 

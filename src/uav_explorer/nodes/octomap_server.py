@@ -104,7 +104,7 @@ class OctomapServer:
         self.marker_pub = rospy.Publisher('occupied_cells_vis_array', MarkerArray, queue_size=None, latch=latch)
         self.centers_pub = rospy.Publisher('octomap_point_cloud_centers', PointCloud2, queue_size=None, latch=latch)
         self.map_pub = rospy.Publisher('projected_map', OccupancyGrid, queue_size=None, latch=latch)
-        self.sub = rospy.Subscriber('cloud_in', PointCloud2, self.on_cloud, queue_size=None, buff_size=2 ** 22,
+        self.sub = rospy.Subscriber('cloud_in', PointCloud2, self.on_cloud, queue_size=None,
                                     tcp_nodelay=True)
         rospy.Service('~save_map', SaveMap, self.on_save)
         rospy.Service('~reset', Empty, self.on_reset)
