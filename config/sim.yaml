@@ -23,3 +23,6 @@ flight:
   position_gain: 1.5         # [1/s] hover hold after the timeout
   attitude_frequency: 25.0   # [rad/s]
   timeout: 0.5               # [s] without cmd_vel -> hover in place
+# Slack for pure consumers (nothing they output feeds the flight): octomap_server's batched tree
+# updates then run on the other core while the sim goes on, at most this far behind.
+lag: {octomap_server: 2.0}   # [s]

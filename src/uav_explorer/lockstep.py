@@ -4,13 +4,18 @@ ROS-free. Each node listed in the sim's ~wait_for acknowledges on `processed` (u
 the newest sim-time input it has completely handled. At every sync point t the sim waits until,
 for every listed node n:
 
-1. n.stamp >= t, if n is `clocked` (it reads inputs that come every scan or state, e.g. clouds or
+1. n.stamp >= t - lag[n], if n is `clocked` (it reads inputs that come every scan or state, e.g. clouds or
    ground_truth/state) — it has handled everything up to t;
 2. if n.upstream is set: n.consumed >= ack[n.upstream].produced — it has seen the newest message
    its upstream node published (the plan, say), so a message that raced its sender's ack on another
    connection is never missed;
 3. the sim has received at least n.commands messages on cmd_vel, so the command computed for t
    is the one applied after t.
+
+lag[n] is 0 unless the sim's ~lag gives a node some slack: a pure consumer whose output never
+feeds back into the flight (octomap_server) may then work through its queue on the other core
+while the sim goes on, at most lag[n] seconds behind — back-pressure still, and still exact,
+because it handles every input in order whatever the timing.
 
 Because each node handles its inputs in order and the sim only moves on when all of this holds,
 the same world, strategy and seed give the same trajectory however fast or loaded the machine is.
@@ -35,11 +40,13 @@ class Barrier:
         dynamic (bool): a node that acknowledges without being listed joins from then on (so
             `roslaunch sim.launch` and a later `roslaunch mapping.launch` still get back-pressure);
             listed nodes are what makes the first seconds of a trial reproducible.
+        lag (dict or None): node -> slack [ns] in rule 1 (0 for nodes not in it).
     """
 
-    def __init__(self, nodes, dynamic=False):
+    def __init__(self, nodes, dynamic=False, lag=None):
         self.acks = {n: None for n in nodes}
         self.dynamic = dynamic
+        self.lag = dict(lag or {})
 
     @property
     def nodes(self):
@@ -78,7 +85,7 @@ class Barrier:
         for n, a in self.acks.items():
             if a is None:
                 out.append((n, 'not ready'))
-            elif a.clocked and a.stamp < t:
+            elif a.clocked and a.stamp < t - self.lag.get(n, 0):
                 out.append((n, 'has handled up to %.3f s' % (a.stamp * 1e-9)))
             if a is not None and a.upstream:
                 up = self.acks.get(a.upstream)

@@ -45,3 +45,10 @@ def test_a_dynamic_barrier_takes_in_nodes_that_announce_themselves():
     b = Barrier([], dynamic=True)
     assert b.update('octomap_server', Ack(stamp=0))
     assert [n for n, _ in b.blocking(50 * MS, 0)] == ['octomap_server']
+
+
+def test_a_node_given_lag_may_fall_behind_by_that_much_only():
+    b = Barrier(['octomap_server'], lag={'octomap_server': 2000 * MS})
+    b.update('octomap_server', Ack(stamp=1000 * MS))
+    assert b.blocking(3000 * MS, 0) == []
+    assert b.blocking(3050 * MS, 0)

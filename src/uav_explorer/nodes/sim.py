@@ -30,6 +30,9 @@ class SimNode:
         ~sync_period (float): [s] between lock-step sync points (0.05); a multiple of the scan and
             state periods.
         ~wait_for (list of str): nodes whose acks on `processed` the sim waits for from the start.
+        ~lag (dict): node -> [s] a pure consumer (nothing it outputs feeds the flight) may fall behind
+            ({} = none; config/sim.yaml lets octomap_server lag 2 s, so its batched tree updates
+            run beside the rest instead of stalling it).
         ~register_consumers (bool): a node that acknowledges without being listed is waited for from
             then on (true); with neither, the sim runs free.
         ~world_frame, ~base_frame, ~laser_frame (str): 'world', 'base_link', 'laser0_frame'.
@@ -67,7 +70,8 @@ class SimNode:
                 raise ValueError('~sync_period must be a multiple of the scan and state periods')
         except (ValueError, TypeError) as e:
             fatal('bad parameter: %s' % e)
-        self.barrier = lockstep.Barrier(p('wait_for', []) or [], dynamic=bool(p('register_consumers', True)))
+        lag = {n: int(round(float(v) * 1e9)) for n, v in (p('lag', {}) or {}).items()}
+        self.barrier = lockstep.Barrier(p('wait_for', []) or [], dynamic=bool(p('register_consumers', True)), lag=lag)
         self.cond = threading.Condition()
         self.pending = None
         self.commands = 0
@@ -131,6 +135,11 @@ class SimNode:
         rospy.loginfo('sim: running (%s)', 'lock-step with ' + ', '.join(self.barrier.nodes)
                       if self.barrier.nodes else 'free, no consumers registered')
 
+    def drain(self, ns):
+        """At the end: waits until every node, lag or not, has handled everything up to ns."""
+        self.barrier.lag = {}
+        self.wait_sync(ns)
+
     def wait_sync(self, ns):
         warned = time.monotonic()
         with self.cond:
@@ -176,6 +185,8 @@ class SimNode:
                 ahead = ns * 1e-9 / self.rtf - (time.monotonic() - wall0)
                 if ahead > 0:
                     time.sleep(ahead)
+        if self.barrier.nodes and not rospy.is_shutdown():
+            self.drain(sim.stamp_ns)
         wall = time.monotonic() - wall0
         rospy.loginfo('sim: stopped at t=%.2f s after %.1f s wall (real-time factor %.2f), %d collisions',
                       sim.time, wall, sim.time / max(wall, 1e-9), sim.collisions)
