@@ -9,6 +9,7 @@ import tf2_ros
 from geometry_msgs.msg import Point, Twist
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import LaserScan
+from tf2_msgs.msg import TFMessage
 from nav_msgs.msg import Odometry
 
 from uav_explorer import conversions, lidar, lockstep
@@ -26,7 +27,7 @@ class SimNode:
         ~gui (bool): open pybullet's window (false).
         ~real_time_factor (float): 0 = as fast as the pipeline allows (default); 1 = wall-clock pace.
         ~duration (float): [s] sim time after which the sim stops stepping (0 = never).
-        ~physics_rate (float): [Hz] (200). ~state_rate (float): [Hz] of ground_truth/state and /tf (100).
+        ~physics_rate (float): [Hz] (200). ~state_rate (float): [Hz] of ground_truth/state (100).
         ~sync_period (float): [s] between lock-step sync points (0.05); a multiple of the scan and
             state periods.
         ~wait_for (list of str): nodes whose acks on `processed` the sim waits for from the start.
@@ -48,7 +49,7 @@ class SimNode:
     Published Topics:
         /clock (rosgraph_msgs/Clock); scan (sensor_msgs/LaserScan, laser0_frame, 40 Hz);
         ground_truth/state (nav_msgs/Odometry, world, 100 Hz; twist in base_link as the message defines);
-        /tf world→base_link (state rate and every scan instant); /tf_static base_link→laser0_frame;
+        /clock and /tf world→base_link at every scan instant; /tf_static base_link→laser0_frame;
         collisions (uav_explorer/Collision): one message per new contact, with the running count.
     """
 
@@ -80,7 +81,9 @@ class SimNode:
         self.scan_pub = rospy.Publisher('scan', LaserScan, queue_size=None, tcp_nodelay=True)
         self.state_pub = rospy.Publisher('ground_truth/state', Odometry, queue_size=None, tcp_nodelay=True)
         self.collision_pub = rospy.Publisher('collisions', Collision, queue_size=None, latch=True)
-        self.tf = tf2_ros.TransformBroadcaster()
+        # /tf through a synchronous publisher: tf2_ros's broadcaster queues, which costs a thread
+        # hand-off per message on the sim's critical path.
+        self.tf_pub = rospy.Publisher('/tf', TFMessage, queue_size=None, tcp_nodelay=True)
         self.tf_static = tf2_ros.StaticTransformBroadcaster()
         rospy.Subscriber('cmd_vel', Twist, self.on_cmd_vel, queue_size=None, tcp_nodelay=True)
         rospy.Subscriber('processed', Processed, self.on_processed, queue_size=None, tcp_nodelay=True)
@@ -101,7 +104,7 @@ class SimNode:
     def publish_time(self, ns):
         self.clock_pub.publish(Clock(clock=conversions.to_stamp(ns)))
         world, base, _ = self.frames
-        self.tf.sendTransform(conversions.transform_stamped(self.sim.base_pose(), ns, world, base))
+        self.tf_pub.publish(TFMessage([conversions.transform_stamped(self.sim.base_pose(), ns, world, base)]))
 
     def publish_state(self, ns):
         pos, quat, lin, ang = self.sim.state()
@@ -172,12 +175,13 @@ class SimNode:
             for ev in sim.step():
                 self.publish_collision(ev)
             ns = sim.stamp_ns
-            state_due, scan_due = sim.state_due(), sim.scan_due()
-            if state_due or scan_due:
+            # /clock and /tf at every scan instant (40 Hz): every lookup is at a scan's stamp, so it is
+            # exact, and each /clock message goes to every node.
+            if sim.scan_due():
                 self.publish_time(ns)
-            if state_due:
+            if sim.state_due():
                 self.publish_state(ns)
-            if scan_due:
+            if sim.scan_due():
                 self.publish_scan()
             if sim.steps % self.sync_every == 0 and self.barrier.nodes:
                 self.wait_sync(ns)
