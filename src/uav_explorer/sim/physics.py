@@ -85,12 +85,15 @@ class PhysicsWorld:
         return [(self.names.get(c[2], str(c[2])), np.array(c[5]))
                 for c in self.p.getContactPoints(bodyA=self.quad)]
 
-    def cast(self, origins, ends):
+    def cast(self, origins, ends, threads=0):
         """Casts rays against the world (never the quadrotor).
 
         Args:
             origins (np.ndarray): (N, 3) ray starts [m].
             ends (np.ndarray): (N, 3) ray ends [m].
+            threads (int): rayTestBatch's numThreads (0: all cores). Rays are independent, so the
+                result does not depend on it; in lock-step the other core is mostly idle while the
+                sim casts.
 
         Returns:
             np.ndarray: (N,) hit fraction along each ray in [0, 1], or inf where nothing was hit.
@@ -100,7 +103,7 @@ class PhysicsWorld:
             # ndarrays go in directly (~0.4 ms faster per scan than lists)
             res = self.p.rayTestBatch(np.ascontiguousarray(origins[a:a + MAX_RAYS]),
                                       np.ascontiguousarray(ends[a:a + MAX_RAYS]),
-                                      numThreads=1, collisionFilterMask=WORLD_GROUP)
+                                      numThreads=threads, collisionFilterMask=WORLD_GROUP)
             out[a:a + len(res)] = np.fromiter((r[2] if r[0] >= 0 else np.inf for r in res), float, len(res))
         return out
 

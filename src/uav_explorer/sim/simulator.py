@@ -51,10 +51,11 @@ class Simulator:
         flight (dict): FlightController keyword arguments.
         gui (bool): pybullet's window.
         collision_gap (float): [s] without contact that separates two collision events.
+        ray_threads (int): threads for the ray cast (0: all cores); results do not depend on it.
     """
 
     def __init__(self, world, seed=0, physics_rate=400.0, state_rate=100.0, laser=None, flight=None, gui=False,
-                 collision_gap=0.1):
+                 collision_gap=0.1, ray_threads=0):
         self.world = world
         self.laser = dict(lidar.UTM30LX, **(laser or {}))
         self.physics_rate = float(physics_rate)
@@ -64,6 +65,8 @@ class Simulator:
         self.physics = PhysicsWorld(world, physics_rate, gui)
         self.flight = FlightController(self.physics.mass, self.physics.inertia, **(flight or {}))
         self.rng = np.random.default_rng(seed)
+        self.ray_threads = int(ray_threads)
+        self.collision_gap_steps = max(1, int(round(collision_gap * physics_rate)))
         self.steps = 0
         n = int(self.laser['beams'])
         self.angle_increment = (self.laser['angle_max'] - self.laser['angle_min']) / (n - 1)
@@ -128,7 +131,7 @@ class Simulator:
         if not contacts:
             return []
         new = self.steps > self._in_contact_until
-        self._in_contact_until = self.steps + int(round(0.1 * self.physics_rate))
+        self._in_contact_until = self.steps + self.collision_gap_steps
         if not new:
             return []
         self.collisions += 1
@@ -156,7 +159,7 @@ class Simulator:
         dirs = self.directions @ pose[:3, :3].T
         o = pose[:3, 3]
         rmin, rmax = self.laser['range_min'], self.laser['range_max']
-        frac = self.physics.cast(o + dirs * rmin, o + dirs * rmax)
+        frac = self.physics.cast(o + dirs * rmin, o + dirs * rmax, self.ray_threads)
         ranges = rmin + frac * (rmax - rmin)
         noise = self.rng.normal(0.0, self.laser['noise_stddev'], len(ranges))
         hit = np.isfinite(ranges)
