@@ -8,7 +8,7 @@ counts: {hits: 1, misses: 1}
 region: {occupied_min: 2, free_fraction: 0.25}
 frontier_method: canny       # or: neighbour
 quadrotor_radius: 0.25       # [m]
-inflation_margin: 0.1        # [m]
+inflation_margin: 0.15       # [m] tracking error allowance on top of the radius
 clear_range: 10.0            # [m]
 grid_period: 0.25            # [s] a multiple of the sim's sync period
 marker_period: 1.0           # [s]

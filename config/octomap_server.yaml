@@ -14,5 +14,5 @@ latch: false
 sensor_frame: laser0_frame
 clear_range: 10.0            # [m] beams without return clear this far when max_range is -1
 publish_period: 1.0          # [s] sim time between map publications (every scan is inserted)
-insert_batch: 20             # scans merged exactly per tree update (1 = each scan on its own)
+insert_batch: 40             # scans merged exactly per tree update (1 = each scan on its own)
 tf_timeout: 0.5

@@ -5,9 +5,10 @@ The graph: one node per Region the caller lets the quadrotor occupy (``passable`
 sqrt 3 Regions). The seed code used the search depth as the step cost, which makes a diagonal as cheap
 as a straight step and the "shortest" path a staircase; this module does not.
 
-Diagonal steps are allowed whenever both end Regions are traversable, even past the corner of a
-non-traversable one: ``passable`` is already inflated by the quadrotor's radius, so grazing the corner
-of an inflated Region does not touch an obstacle.
+A diagonal step is allowed only if every Region it sweeps past is traversable too (the face and
+edge neighbours between its ends: no corner cutting). The inflation only guarantees clearance
+around Region centres and straight hops between them; a diagonal past a blocked corner let a
+trial clip the duck.
 
 Failure is reported, never raised: :func:`astar` returns a :class:`PathResult`, a 2-tuple
 ``(path, cost)`` (so ``path, cost = astar(...)`` works) whose ``path`` is None and ``cost`` inf when
@@ -26,6 +27,24 @@ LOG = logging.getLogger(__name__)
 #: The 26 neighbour offsets (di, dj, dk), (26, 3) int.
 OFFSETS = np.array([(i, j, k) for i in (-1, 0, 1) for j in (-1, 0, 1) for k in (-1, 0, 1)
                     if (i, j, k) != (0, 0, 0)], dtype=np.int64)
+
+
+def _between(d):
+    """The offsets a step d passes beside: d with a non-empty proper subset of its non-zero
+    components zeroed (none for a straight step, 2 for a 2-D diagonal, 6 for a 3-D one)."""
+    axes = [a for a in range(3) if d[a]]
+    out = []
+    for mask in range(1, 2 ** len(axes) - 1):
+        e = [0, 0, 0]
+        for b, a in enumerate(axes):
+            if mask >> b & 1:
+                e[a] = int(d[a])
+        out.append(tuple(e))
+    return out
+
+
+#: For each of OFFSETS, the offsets that must be traversable too for the step to be allowed.
+BETWEEN = [_between(d) for d in OFFSETS.tolist()]
 
 
 class PathResult(tuple):
@@ -129,9 +148,11 @@ def astar(passable, start, goal, res=1.0, allow=None):
     rx, ry, rz = mask.shape
     sy, sz = ry + 2, rz + 2
     syz = sy * sz
-    ok = bytearray(np.pad(mask, 1).astype(np.uint8).tobytes())
-    nbrs = [(int(di * syz + dj * sz + dk), float(math.sqrt(di * di + dj * dj + dk * dk) * res))
-            for di, dj, dk in OFFSETS.tolist()]
+    free = bytes(np.pad(mask, 1).astype(np.uint8).tobytes())
+    ok = bytearray(free)  # traversable and not yet closed
+    flat = lambda d: int(d[0] * syz + d[1] * sz + d[2])  # noqa: E731
+    nbrs = [(flat(d), float(math.sqrt(d[0] ** 2 + d[1] ** 2 + d[2] ** 2) * res), tuple(flat(e) for e in between))
+            for d, between in zip(OFFSETS.tolist(), BETWEEN)]
     s = (start[0] + 1) * syz + (start[1] + 1) * sz + start[2] + 1
     t = (goal[0] + 1) * syz + (goal[1] + 1) * sz + goal[2] + 1
     gx, gy, gz = goal[0] + 1, goal[1] + 1, goal[2] + 1
@@ -150,9 +171,11 @@ def astar(passable, start, goal, res=1.0, allow=None):
         if n == t:
             break
         ok[n] = 0  # closed; with a consistent heuristic a closed node is never improved
-        for off, c in nbrs:
+        for off, c, between in nbrs:
             m = n + off
             if not ok[m]:
+                continue
+            if between and not all(free[n + b] for b in between):
                 continue
             ng = g + c
             old = g_score.get(m)
@@ -204,6 +227,10 @@ def region_graph(mask, res=1.0):
     lengths = np.sqrt((OFFSETS ** 2).sum(axis=1)) * res
     nbr = pnodes[:, None] + offsets[None, :]                  # (V, 26) padded flat indices
     valid = padded.take(nbr)
+    strides = np.array([pshape[1] * pshape[2], pshape[2], 1])
+    for o, between in enumerate(BETWEEN):
+        for e in between:   # no corner cutting, as in astar()
+            valid[:, o] &= padded.take(pnodes + int(np.dot(e, strides)))
     sel = np.flatnonzero(valid)
     indices = label.take(nbr.ravel().take(sel))
     data = lengths.take(sel % len(offsets))

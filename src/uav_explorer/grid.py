@@ -292,7 +292,8 @@ class OccupancyGrid:
     # -- planning -----------------------------------------------------------------------------
 
     def _near_occupied(self, radius, margin):
-        """(rx, ry, rz) bool: Region centre within radius + margin of an OCCUPIED Cell's box."""
+        """(rx, ry, rz) bool: Region centre within radius + margin of an OCCUPIED Cell's box or of a
+        face of the map volume."""
         key = (float(radius), float(margin))
         if self._passable_key == key:
             return self._passable
@@ -324,6 +325,15 @@ class OccupancyGrid:
         for axis, n_cells, n_regions in ((1, ny, ry), (2, nz, rz)):
             dist = self._envelope(dist, axis, n_cells, n_regions, w, gap)
         near = dist <= limit
+        # The faces of the map volume count as obstacles too: nothing outside is mapped, and the
+        # floor is there long before a level 2-D scan has hit it under every Region.
+        reach_m = radius + margin
+        for axis in range(3):
+            c = self.regions.lo[axis] + (np.arange(self.regions.shape[axis]) + 0.5) * self.regions.res
+            close = (c - self.regions.lo[axis] <= reach_m) | (self.regions.hi[axis] - c <= reach_m)
+            index = [None, None, None]
+            index[axis] = slice(None)
+            near = near | close[tuple(index)]
         self._passable_key, self._passable = key, near
         return near
 
@@ -346,7 +356,8 @@ class OccupancyGrid:
         return out
 
     def passable(self, radius=0.25, margin=DEFAULT_MARGIN):
-        """The planning mask: FREE Regions farther than radius + margin from every OCCUPIED Cell.
+        """The planning mask: FREE Regions farther than radius + margin from every OCCUPIED Cell and
+        from the faces of the map volume (the floor among them).
 
         Args:
             radius (float): quadrotor radius [m].

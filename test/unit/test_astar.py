@@ -17,13 +17,25 @@ def reference_costs(mask, start, res):
     for p, n in idx.items():
         for d in astar.OFFSETS:
             q = tuple(np.add(p, d))
-            if q in idx:
+            # a diagonal needs the Regions it passes beside (no corner cutting)
+            corners = [tuple(np.add(p, e)) for e in _corner_offsets(d)]
+            if q in idx and all(c in idx for c in corners):
                 g[n, idx[q]] = math.sqrt(float(np.dot(d, d))) * res
     d = dijkstra(g.tocsr(), indices=idx[tuple(start)])
     out = np.full(shape, np.inf)
     for p, n in idx.items():
         out[p] = d[n]
     return out
+
+
+def _corner_offsets(d):
+    """Every offset between 0 and d on the unit cube (plain loops, independent of astar.BETWEEN)."""
+    out = []
+    for e in np.ndindex(2, 2, 2):
+        e = np.array(e) * np.array(d)
+        if e.any() and not np.array_equal(e, d) and all(e[a] == 0 or e[a] == d[a] for a in range(3)):
+            out.append(e)
+    return {tuple(x) for x in out}
 
 
 def check_path(path, mask, start, goal):
@@ -147,3 +159,18 @@ def test_nearest_passable_snaps_a_start():
     assert astar.nearest_passable(mask, (3, 3, 2)) == (3, 3, 2)
     assert astar.nearest_passable(mask, (2, 3, 2)) == (3, 3, 2)
     assert astar.nearest_passable(mask, (0, 0, 0), max_radius=1) is None
+
+
+def test_a_diagonal_never_cuts_the_corner_of_a_blocked_region():
+    mask = np.ones((3, 3, 1), dtype=bool)
+    mask[1, 0, 0] = False                      # the corner both diagonals (0,0)-(1,1) and (1,1)-(2,0) pass
+    result = astar.astar(mask, (0, 0, 0), (2, 0, 0), 1.0)
+    assert result.ok
+    for a, b in zip(result.path, result.path[1:]):
+        d = np.subtract(b, a)
+        if np.abs(d).sum() > 1:
+            for e in _corner_offsets(d):
+                assert mask[tuple(np.add(a, e))], 'the step %s -> %s passes a blocked Region' % (a, b)
+    costs = astar.costs_from(mask, (0, 0, 0), 1.0)
+    assert costs[1, 1, 0] == pytest.approx(2.0)   # around the corner, not the sqrt(2) diagonal
+    assert result.cost == pytest.approx(4.0)      # (0,0)-(0,1)-(1,1)-(2,1)-(2,0)

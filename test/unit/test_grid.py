@@ -180,6 +180,9 @@ def test_inflation_matches_brute_force_box_distance(cell_res, region_res, radius
     c = g.region_centers().reshape(-1, 1, 3)
     gap = np.maximum(np.maximum(lo - c, c - hi), 0.0)
     near = (np.sqrt((gap ** 2).sum(-1)).min(axis=1) <= radius + margin + 1e-9).reshape(g.regions.shape)
+    # the faces of the map volume (the floor among them) count as obstacles too
+    cc = g.region_centers()
+    near |= (np.minimum(cc - g.regions.lo, g.regions.hi - cc) <= radius + margin).any(axis=-1)
     free = g.region_status() == FREE
     assert np.array_equal(g.passable(radius, margin), free & ~near)
     assert np.array_equal(g.inflated(radius, margin), free & near)
@@ -208,7 +211,8 @@ def test_message_arrays_bits():
     assert np.array_equal((grid & FRONTIER) > 0, frontier.frontiers(g.region_status(), 'canny'))
     assert np.array_equal((grid & INFLATED) > 0, g.inflated())
     assert np.all((grid[:, :, 2] & FRONTIER) > 0) and not np.any(grid[:, :, :2] & FRONTIER)
-    assert grid[4, 4, 2] & INFLATED and not grid[0, 0, 0] & INFLATED
+    assert grid[4, 4, 2] & INFLATED and not grid[1, 1, 1] & INFLATED
+    assert grid[0, 0, 0] & INFLATED     # on the floor and at the bounds' edge
     assert not np.any(grid[status != FREE] & (FRONTIER | INFLATED))
 
 

@@ -61,6 +61,7 @@ class ExperimentMonitor:
         self.scores = {'surface_completeness': 0.0, 'target_completeness': 0.0, 'surface_accuracy': 0.0,
                        'occupied_voxels': 0}
         self.collisions = 0
+        self.collision_events = []
         self.replans = 0
         self.path_length = 0.0
         self.last_pos = None
@@ -88,6 +89,9 @@ class ExperimentMonitor:
     def on_collision(self, msg):
         with self.lock:
             self.collisions = max(self.collisions, msg.count)
+            self.collision_events.append({'t': msg.header.stamp.to_sec(), 'other': msg.other,
+                                          'position': [round(v, 3) for v in (msg.position.x, msg.position.y,
+                                                                             msg.position.z)]})
 
     def on_replans(self, msg):
         with self.lock:
@@ -146,7 +150,8 @@ class ExperimentMonitor:
                                                'occupied_voxels')})
             self.rows[-1] = last
             metrics = dict(last, collisions=self.collisions, path_length_m=self.path_length, replans=self.replans,
-                           wall_s=wall, rtf=self.duration / max(wall, 1e-9))
+                           wall_s=wall, rtf=self.duration / max(wall, 1e-9),
+                           collision_events=list(self.collision_events))
             metrics.pop('t')
             rows = list(self.rows)
         self.write('ok', '', metrics, rows)

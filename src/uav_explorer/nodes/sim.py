@@ -118,6 +118,8 @@ class SimNode:
                                                      las['range_max'], 1.0 / las['rate']))
 
     def publish_collision(self, ev):
+        rospy.logwarn('sim: collision #%d with %s at t=%.3f s, contact at %s', ev.count, ev.other, ev.stamp_ns * 1e-9,
+                      np.round(ev.point, 3).tolist())
         self.collision_pub.publish(Collision(header=conversions.header(ev.stamp_ns, self.frames[0]), other=ev.other,
                                              position=Point(*ev.point), count=ev.count))
 
