@@ -72,8 +72,9 @@ run: setup
 sweep: setup
 	@$(ENV) rosrun uav_explorer sweep $(ARGS)
 
+BENCHES := sim_rtf mapping_grid octomap_insert replan trial
 bench: setup
-	@$(ENV) for b in $(TOP)/bench/*.py; do python $$b || exit 1; done
+	@$(ENV) for b in $(BENCHES); do python $(TOP)/bench/$$b.py || exit 1; done
 
 clean:
 	rm -rf $(WS)
