@@ -146,3 +146,23 @@ def path_points(msg):
     """(N, 3) points of a nav_msgs/Path."""
     return np.array([[p.pose.position.x, p.pose.position.y, p.pose.position.z] for p in msg.poses],
                     dtype=np.float64).reshape(-1, 3)
+
+
+def region_grid_arrays(msg):
+    """The arrays of a uav_explorer/RegionGrid.
+
+    Returns:
+        (status, frontier, inflated, origin, res): (nx, ny, nz) uint8 status (UNKNOWN 0, FREE 1,
+        OCCUPIED 2), bool frontier and inflated flags, origin (3,) [m], Region edge [m].
+
+    Raises:
+        ValueError: data does not hold nx * ny * nz entries.
+    """
+    shape = (msg.nx, msg.ny, msg.nz)
+    data = np.frombuffer(bytes(msg.data), dtype=np.uint8)
+    if data.size != shape[0] * shape[1] * shape[2]:
+        raise ValueError('RegionGrid holds %d entries for a %s grid' % (data.size, shape))
+    data = data.reshape(shape)
+    origin = np.array([msg.origin.x, msg.origin.y, msg.origin.z])
+    return (data & msg.STATUS_MASK, (data & msg.FRONTIER) > 0, (data & msg.INFLATED) > 0, origin,
+            float(msg.resolution))

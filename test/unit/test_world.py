@@ -1,5 +1,4 @@
 """World files: the shipped ones load; each kind of bad file is refused with file, key and reason."""
-import os
 import textwrap
 
 import numpy as np

@@ -2,22 +2,11 @@
 import threading
 import time
 
-import numpy as np
 import rospy
 
 from uav_explorer import astar, conversions
 from uav_explorer.msg import RegionGrid
 from uav_explorer.srv import PlanPath, PlanPathResponse
-
-
-def grid_arrays(msg):
-    """(status, frontier, inflated) (nx, ny, nz) arrays of a RegionGrid message."""
-    data = np.frombuffer(bytes(msg.data), dtype=np.uint8).reshape(msg.nx, msg.ny, msg.nz)
-    return (data & RegionGrid.STATUS_MASK, (data & RegionGrid.FRONTIER) > 0, (data & RegionGrid.INFLATED) > 0)
-
-
-def passable_mask(status, inflated):
-    return (status == RegionGrid.FREE) & ~inflated
 
 
 class AstarPlanner:
@@ -77,10 +66,8 @@ class AstarPlanner:
         msg = self.grid_for(ns)
         if msg is None:
             return PlanPathResponse(success=False, message='no Region grid of stamp %.3f s' % (ns * 1e-9))
-        status, _, inflated = grid_arrays(msg)
-        origin = np.array([msg.origin.x, msg.origin.y, msg.origin.z])
-        res = msg.resolution
-        passable = passable_mask(status, inflated)
+        status, _, inflated, origin, res = conversions.region_grid_arrays(msg)
+        passable = (status == RegionGrid.FREE) & ~inflated
         allow = (status == RegionGrid.UNKNOWN) if (req.allow_unknown or self.allow_unknown) else None
         start = astar.point_to_region((req.start.x, req.start.y, req.start.z), origin, res)
         goal = astar.point_to_region((req.goal.x, req.goal.y, req.goal.z), origin, res)

@@ -1,5 +1,4 @@
 """The `controller` node: the paper's P-controller with sigmoid scaling (§III-E) → cmd_vel."""
-import numpy as np
 import rospy
 from geometry_msgs.msg import Twist, Vector3
 from nav_msgs.msg import Odometry, Path

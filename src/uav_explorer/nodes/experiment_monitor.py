@@ -184,8 +184,6 @@ class ExperimentMonitor:
 
 
 def versions():
-    import octomap  # noqa: F401
-    import pybullet  # noqa: F401
     from importlib import metadata
     out = {'python': platform.python_version()}
     for dist in ('numpy', 'scipy', 'pybullet', 'octomap-python', 'opencv-python-headless'):

@@ -8,7 +8,6 @@ from std_msgs.msg import UInt32
 
 from uav_explorer import astar, conversions, nbv
 from uav_explorer.msg import RegionGrid
-from uav_explorer.nodes.astar_planner import grid_arrays, passable_mask
 from uav_explorer.nodes.common import Acknowledger, fatal, load_world_or_exit, lookup_transform
 from uav_explorer.srv import PlanPath
 
@@ -132,8 +131,8 @@ class NbvPlanner:
                           pos[2], ns * 1e-9, self.name)
             self.phase = 'explore'
             self.goal = None
-        status, front, inflated = grid_arrays(msg)
-        passable = passable_mask(status, inflated)
+        status, front, inflated, _, _ = conversions.region_grid_arrays(msg)
+        passable = (status == RegionGrid.FREE) & ~inflated
         why = self.replan_reason(pos, ns, passable, msg)
         if not why:
             return None

@@ -15,7 +15,6 @@ from std_srvs.srv import Empty, EmptyResponse
 from visualization_msgs.msg import Marker, MarkerArray
 
 from uav_explorer import conversions, mapviz, scoring
-from uav_explorer.msg import Processed  # noqa: F401 (message package must be importable)
 from uav_explorer.nodes.common import Acknowledger, load_world_or_exit, lookup_transform
 from uav_explorer.octomap_merge import MergedInserter
 from uav_explorer.srv import BoundingBoxQuery, BoundingBoxQueryResponse, SaveMap, SaveMapResponse
