@@ -12,8 +12,11 @@ from uav_explorer.grid import OccupancyGrid
 from uav_explorer.msg import Coverage, RegionGrid
 from uav_explorer.nodes.common import Acknowledger, fatal, load_world_or_exit, lookup_transform
 
-COLORS = {'occupied': ColorRGBA(0.2, 0.4, 1.0, 0.35), 'frontier': ColorRGBA(1.0, 0.5, 0.0, 0.6),
-          'inflated': ColorRGBA(0.8, 0.1, 0.1, 0.15)}
+COLORS = {'occupied': ColorRGBA(0.2, 0.4, 1.0, 0.15), 'frontier': ColorRGBA(1.0, 0.5, 0.0, 0.8),
+          'inflated': ColorRGBA(0.8, 0.1, 0.1, 0.08)}
+#: cube edge as a fraction of the Region: frontiers as small cubes at the Region centres, so the map
+#: behind them stays visible
+SCALE = {'occupied': 1.0, 'frontier': 0.3, 'inflated': 1.0}
 
 
 class OccupancyGridNode:
@@ -154,7 +157,7 @@ class OccupancyGridNode:
                                           ('inflated', inflated))):
             m = Marker(header=conversions.header(ns, self.frame_id), ns=name, id=i, type=Marker.CUBE_LIST,
                        action=Marker.ADD, pose=conversions.pose_msg((0, 0, 0)), color=COLORS[name])
-            m.scale.x = m.scale.y = m.scale.z = self.grid.regions.res * (0.9 if name == 'frontier' else 1.0)
+            m.scale.x = m.scale.y = m.scale.z = self.grid.regions.res * SCALE[name]
             m.points = [Point(*c) for c in centers[mask]]
             out.markers.append(m)
         return out
