@@ -48,6 +48,10 @@ class PhysicsWorld:
         self.mass = self.p.getDynamicsInfo(self.quad, -1)[0]
         self.inertia = np.array(self.p.getDynamicsInfo(self.quad, -1)[2])
         self.floor = [b for b, n in self.names.items() if n == 'floor'][0]
+        if gui:
+            centre = ((world.bounds_min + world.bounds_max) / 2).tolist()
+            size = float(np.max(world.bounds_max - world.bounds_min))
+            self.p.resetDebugVisualizerCamera(0.9 * size, 45, -35, [centre[0], centre[1], 0.5])
 
     def _static_mesh(self, surface):
         # Every static body is the exact triangle mesh the scorer samples.
