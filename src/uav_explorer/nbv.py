@@ -271,7 +271,10 @@ class Frontier:
     With a horizontal 2-D LIDAR a frontier whose Unknown neighbours are above or below it is not
     cleared by flying there, and pure Yamauchi then returns to it forever. With ``skip_visited``
     (our addition; off gives the paper's rule) frontier Regions the quadrotor has already stood in
-    (its Region at every ``choose``) are dropped, unless only such Regions are left.
+    (its Region at every ``choose``) are dropped; when only such Regions are left, no frontier is
+    worth flying to: ``choose`` returns None and the planner falls back to a random walk (and comes
+    back to frontiers as soon as fresh ones appear). Returning to them instead kept a 570 s trial
+    circling a handful of unresolvable frontiers for 500 s.
 
     Args:
         min_distance (float): start of the preferred band [m] of path cost.
@@ -284,7 +287,7 @@ class Frontier:
         self.visited = set()
 
     def candidates(self, view):
-        """(K,) flat indices of the reachable frontier Regions (not visited when possible)."""
+        """(K,) flat indices of the reachable frontier Regions (not visited, with skip_visited)."""
         self.visited.add(tuple(int(v) for v in view.current))
         mask = np.asarray(view.frontier, dtype=bool) & np.asarray(view.passable, dtype=bool)
         cand = _flat(view, mask)
@@ -292,9 +295,7 @@ class Frontier:
         seen = [r for r in self.visited if _inside(r, shape)]
         if self.skip_visited and seen and cand.size:
             seen = np.ravel_multi_index(np.array(seen).T, shape)
-            fresh = cand[~np.isin(cand, seen)]
-            if fresh.size:
-                cand = fresh
+            cand = cand[~np.isin(cand, seen)]
         return cand
 
     def pick(self, view, cand, scores):

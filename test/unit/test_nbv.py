@@ -51,7 +51,7 @@ def test_frontier_uses_path_cost_and_reachability():
     assert nbv.Frontier().choose(corridor()) is None  # no frontier at all
 
 
-def test_frontier_skips_visited_frontiers_unless_nothing_else_is_left():
+def test_frontier_skips_visited_frontiers_and_gives_up_when_only_those_are_left():
     f = nbv.Frontier(min_distance=0.0)
     assert f.choose(corridor(frontier_at=(2, 5))) == (2, 0, 0)
     assert f.choose(corridor(frontier_at=(2, 5), current=(2, 0, 0))) == (5, 0, 0)
@@ -60,7 +60,7 @@ def test_frontier_skips_visited_frontiers_unless_nothing_else_is_left():
     paper = nbv.Frontier(min_distance=0.0, skip_visited=False)
     paper.choose(corridor(frontier_at=(2, 5), current=(2, 0, 0)))
     assert paper.choose(corridor(frontier_at=(2, 5))) == (2, 0, 0)
-    assert f.choose(corridor(frontier_at=(2,), current=(5, 0, 0))) == (2, 0, 0)  # only a visited one
+    assert f.choose(corridor(frontier_at=(2,), current=(5, 0, 0))) is None  # only a visited one: random walk
 
 
 def test_random_walk_picks_only_reachable_free_regions_uniformly():
