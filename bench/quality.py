@@ -43,6 +43,19 @@ def trial(job):
     return out
 
 
+def at_times(out, times=(60, 120, 300, 570)):
+    """mesh_coverage and target_completeness of a trial's coverage.csv at the given sim times [s]."""
+    import csv
+    with open(os.path.join(out, 'coverage.csv')) as f:
+        rows = [r for r in csv.DictReader(f)]
+    out_rows = []
+    for t in times:
+        r = min(rows, key=lambda row: abs(float(row['t']) - t))
+        tc = r['target_completeness']
+        out_rows.append((float(r['mesh_coverage']), float(tc) if tc not in ('', 'None') else 0.0))
+    return out_rows
+
+
 def load(out):
     with open(os.path.join(out, 'summary.json')) as f:
         return json.load(f)
@@ -77,6 +90,12 @@ def main():
                   statistics.mean(r['target_completeness'] for r in runs),
                   ' '.join('%.3f' % r['target_completeness'] for r in runs),
                   [r['collisions'] for r in runs], statistics.mean(r['rtf'] for r in runs)))
+    print('mean over seeds 0-2 at t = 60 / 120 / 300 / 570 s (mesh_coverage | target_completeness):')
+    for strategy in STRATEGIES:
+        curves = [at_times(os.path.join(a.out, 'single_target', strategy, str(s))) for s in (0, 1, 2)]
+        mesh = [statistics.mean(c[i][0] for c in curves) for i in range(4)]
+        targ = [statistics.mean(c[i][1] for c in curves) for i in range(4)]
+        print('  %-15s %s | %s' % (strategy, ' '.join('%.3f' % m for m in mesh), ' '.join('%.3f' % t for t in targ)))
     r = load(long_run)
     print('20-minute trial (single_target, frontier_random, seed 0, 1200 s): status %s, collisions %d, '
           'mesh_coverage %.3f, path %.0f m' % (r['status'], r['collisions'], r['mesh_coverage'], r['path_length_m']))
