@@ -1,3 +1,4 @@
 # laser_to_cloud node. Loaded inside <node>.
 frame_id: world
-tf_timeout: 0.5              # [s] wall time to wait for a scan's transform before skipping it
+tf_timeout: 5.0              # [s] wall time to wait for a scan's transform before skipping it (generous:
+                             # a skipped scan would make a trial depend on machine load)

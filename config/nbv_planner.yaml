@@ -11,3 +11,4 @@ goal_timeout: 40.0           # [s] sim
 takeoff_tolerance: 0.2       # [m]
 base_frame: base_link
 frame_id: world
+tf_timeout: 5.0              # [s] wall

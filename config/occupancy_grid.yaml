@@ -14,4 +14,4 @@ grid_period: 0.25            # [s] a multiple of the sim's sync period
 marker_period: 1.0           # [s]
 frame_id: world
 sensor_frame: laser0_frame
-tf_timeout: 0.5
+tf_timeout: 5.0

@@ -15,4 +15,4 @@ sensor_frame: laser0_frame
 clear_range: 10.0            # [m] beams without return clear this far when max_range is -1
 publish_period: 1.0          # [s] sim time between map publications (every scan is inserted)
 insert_batch: 40             # scans merged exactly per tree update (1 = each scan on its own)
-tf_timeout: 0.5
+tf_timeout: 5.0

@@ -1,4 +1,6 @@
 """The `controller` node: the paper's P-controller with sigmoid scaling (§III-E) → cmd_vel."""
+import threading
+
 import rospy
 from geometry_msgs.msg import Twist, Vector3
 from nav_msgs.msg import Odometry, Path
@@ -44,6 +46,9 @@ class ControllerNode:
         self.tick = None       # (stamp, position, yaw) of the newest control tick
         self.hold_yaw = None
         self.commands = 0
+        # plan and state callbacks run on different threads: one at a time, so the last command
+        # published for a tick is always the one computed from that tick's state and the newest plan
+        self.lock = threading.Lock()
         self.pub = rospy.Publisher('cmd_vel', Twist, queue_size=None, tcp_nodelay=True)
         self.plan_sub = rospy.Subscriber('plan', Path, self.on_plan, queue_size=None, tcp_nodelay=True)
         self.state_sub = rospy.Subscriber('ground_truth/state', Odometry, self.on_state, queue_size=None,
@@ -52,6 +57,10 @@ class ControllerNode:
                                 enabled=bool(p('lockstep', True)))
 
     def on_plan(self, msg):
+        with self.lock:
+            self.take_plan(msg)
+
+    def take_plan(self, msg):
         points = conversions.path_points(msg)
         self.path = controller.densify(points, self.step) if len(points) else None
         self.follower.reset()
@@ -61,6 +70,10 @@ class ControllerNode:
         self.ack.ack(consumed_ns=self.plan_stamp, commands=self.commands)
 
     def on_state(self, msg):
+        with self.lock:
+            self.take_state(msg)
+
+    def take_state(self, msg):
         ns = conversions.stamp_ns(msg.header.stamp)
         if ns % self.period == 0:
             self.tick = (ns, conversions.odometry_position(msg), conversions.odometry_yaw(msg))
