@@ -15,6 +15,7 @@ add_message_files(FILES
   RegionGrid.msg
   Coverage.msg
   Collision.msg
+  Counter.msg
 )
 add_service_files(FILES
   SaveMap.srv

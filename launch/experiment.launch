@@ -21,7 +21,7 @@
     <arg name="seed" value="$(arg seed)"/>
     <arg name="duration" value="$(arg duration)"/>
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
-    <arg name="wait_for" value="[laser_to_cloud, octomap_server, occupancy_grid, nbv_planner, controller]"/>
+    <arg name="wait_for" value="[laser_to_cloud, octomap_server, occupancy_grid, nbv_planner, controller, experiment_monitor]"/>
   </include>
   <include file="$(find uav_explorer)/launch/mapping.launch">
     <arg name="world" value="$(arg world)"/>

@@ -60,6 +60,12 @@ class Acknowledger:
             self.pub.publish(m)
 
 
+def tf_inputs(listener):
+    """The subscriptions of a tf2_ros.TransformListener, for Acknowledger's inputs: a node whose
+    listener connected late would miss the first transforms, wait for them, skip and diverge."""
+    return [listener.tf_sub, listener.tf_static_sub]
+
+
 def load_world_or_exit(param='~world', default='single_target'):
     """The World named by a parameter; on a bad file, one clear fatal message and exit code 2."""
     name = rospy.get_param(param, default)

@@ -1,4 +1,5 @@
 """The `experiment_monitor` node: records a trial and ends it at `duration` of sim time."""
+import bisect
 import json
 import os
 import platform
@@ -9,12 +10,14 @@ import numpy as np
 import rospy
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import PointCloud2
-from std_msgs.msg import UInt32
 
 from uav_explorer import conversions, scoring, trial
-from uav_explorer.msg import Collision, Coverage, Processed
-from uav_explorer.nodes.common import fatal, load_world_or_exit
+from uav_explorer.msg import Collision, Counter, Coverage, Processed
+from uav_explorer.nodes.common import Acknowledger, fatal, load_world_or_exit
 from uav_explorer.srv import SaveMap
+
+
+SCORES = ('surface_completeness', 'target_completeness', 'surface_accuracy', 'occupied_voxels')
 
 
 class ExperimentMonitor:
@@ -36,7 +39,7 @@ class ExperimentMonitor:
     Subscribed Topics:
         coverage (uav_explorer/Coverage); collisions (uav_explorer/Collision);
         ground_truth/state (nav_msgs/Odometry); octomap_point_cloud_centers (sensor_msgs/PointCloud2);
-        replans (std_msgs/UInt32); processed (uav_explorer/Processed).
+        replans (uav_explorer/Counter); processed (uav_explorer/Processed).
 
     Services Called:
         octomap_server/save_map (uav_explorer/SaveMap).
@@ -58,10 +61,11 @@ class ExperimentMonitor:
         self.scorer = scoring.Scorer(self.world, density=float(p('density', 400.0)), tol=float(p('tol', 0.10)))
         self.lock = threading.Lock()
         self.rows = []
-        self.scores = {'surface_completeness': 0.0, 'target_completeness': 0.0, 'surface_accuracy': 0.0,
-                       'occupied_voxels': 0}
         self.collisions = 0
         self.collision_events = []
+        # (stamp ns, value) in arrival order, per source; rows take the newest value at or before
+        # their own stamp when they are written, so coverage.csv does not depend on message timing
+        self.series = {'path_length_m': [], 'collisions': [], 'replans': [], 'scores': []}
         self.replans = 0
         self.path_length = 0.0
         self.last_pos = None
@@ -69,39 +73,46 @@ class ExperimentMonitor:
         self.wall_start = None
         self.last_progress = (0, time.monotonic())
         self.finished = False
-        rospy.Subscriber('coverage', Coverage, self.on_coverage, queue_size=None)
-        rospy.Subscriber('collisions', Collision, self.on_collision, queue_size=None)
-        rospy.Subscriber('ground_truth/state', Odometry, self.on_state, queue_size=None)
-        rospy.Subscriber('octomap_point_cloud_centers', PointCloud2, self.on_centers, queue_size=None)
-        rospy.Subscriber('replans', UInt32, self.on_replans, queue_size=None)
-        rospy.Subscriber('processed', Processed, self.on_processed, queue_size=None)
+        subs = [rospy.Subscriber('coverage', Coverage, self.on_coverage, queue_size=None),
+                rospy.Subscriber('collisions', Collision, self.on_collision, queue_size=None),
+                rospy.Subscriber('ground_truth/state', Odometry, self.on_state, queue_size=None),
+                rospy.Subscriber('octomap_point_cloud_centers', PointCloud2, self.on_centers, queue_size=None),
+                rospy.Subscriber('replans', Counter, self.on_replans, queue_size=None),
+                rospy.Subscriber('processed', Processed, self.on_processed, queue_size=None)]
+        # Listed in the sim's ~wait_for only so that the sim starts after every subscription here is
+        # connected (no early row is lost); unclocked, it never holds the sim back after that.
+        Acknowledger(subs, clocked=False)
         rospy.on_shutdown(self.on_shutdown)
 
     def on_state(self, msg):
         pos = conversions.odometry_position(msg)
+        ns = conversions.stamp_ns(msg.header.stamp)
         with self.lock:
-            if self.wall_start is None and msg.header.stamp.to_nsec() > 0:
+            if self.wall_start is None and ns > 0:
                 self.wall_start = time.monotonic()
             if self.last_pos is not None:
                 self.path_length += float(np.linalg.norm(pos - self.last_pos))
             self.last_pos = pos
+            self.series['path_length_m'].append((ns, self.path_length))
 
     def on_collision(self, msg):
         with self.lock:
             self.collisions = max(self.collisions, msg.count)
+            self.series['collisions'].append((conversions.stamp_ns(msg.header.stamp), msg.count))
             self.collision_events.append({'t': msg.header.stamp.to_sec(), 'other': msg.other,
                                           'position': [round(v, 3) for v in (msg.position.x, msg.position.y,
                                                                              msg.position.z)]})
 
     def on_replans(self, msg):
         with self.lock:
-            self.replans = msg.data
+            self.replans = max(self.replans, msg.count)
+            self.series['replans'].append((conversions.stamp_ns(msg.header.stamp), msg.count))
 
     def on_centers(self, msg):
         centers, _ = conversions.cloud_arrays(msg)
         s = self.scorer.score(centers)
         with self.lock:
-            self.scores = s
+            self.series['scores'].append((conversions.stamp_ns(msg.header.stamp), s))
 
     def on_processed(self, msg):
         if msg.node == 'octomap_server':
@@ -112,11 +123,8 @@ class ExperimentMonitor:
         ns = conversions.stamp_ns(msg.header.stamp)
         with self.lock:
             self.last_progress = (ns, time.monotonic())
-            row = {'t': ns * 1e-9, 'mesh_coverage': msg.mesh_coverage, 'cell_coverage': msg.cell_coverage,
-                   'collisions': self.collisions, 'path_length_m': self.path_length, 'replans': self.replans}
-            row.update({k: self.scores.get(k) for k in ('surface_completeness', 'target_completeness',
-                                                         'surface_accuracy', 'occupied_voxels')})
-            self.rows.append(row)
+            self.rows.append({'t': ns * 1e-9, 'ns': ns, 'mesh_coverage': msg.mesh_coverage,
+                              'cell_coverage': msg.cell_coverage})
 
     def run(self):
         """Waits for the end of the trial (or a stall), then writes the results and exits."""
@@ -145,27 +153,41 @@ class ExperimentMonitor:
             return self.fail('octomap_server could not save the map: %s' % resp.message)
         final = scoring.score_bt(path, self.world, scorer=self.scorer)
         with self.lock:
-            last = dict(self.rows[-1])
-            last.update({k: final[k] for k in ('surface_completeness', 'target_completeness', 'surface_accuracy',
-                                               'occupied_voxels')})
-            self.rows[-1] = last
+            rows = self.filled_rows()
+            last = rows[-1]
+            last.update({k: final[k] for k in SCORES})
             metrics = dict(last, collisions=self.collisions, path_length_m=self.path_length, replans=self.replans,
                            wall_s=wall, rtf=self.duration / max(wall, 1e-9),
                            collision_events=list(self.collision_events))
             metrics.pop('t')
-            rows = list(self.rows)
         self.write('ok', '', metrics, rows)
         rospy.signal_shutdown('trial complete')
 
     def fail(self, reason):
         rospy.logerr('experiment_monitor: trial failed: %s', reason)
         with self.lock:
-            rows = list(self.rows)
+            rows = self.filled_rows()
             metrics = dict(rows[-1]) if rows else {}
             metrics.pop('t', None)
             metrics.update(collisions=self.collisions, path_length_m=self.path_length, replans=self.replans)
         self.write('failed', reason, metrics, rows)
         rospy.signal_shutdown('trial failed')
+
+    def filled_rows(self):
+        """The coverage rows with every other column taken at the row's own stamp (call locked)."""
+        stamps = {k: [t for t, _ in v] for k, v in self.series.items()}
+        out = []
+        for row in self.rows:
+            r = {'t': row['t'], 'mesh_coverage': row['mesh_coverage'], 'cell_coverage': row['cell_coverage']}
+            for key, default in (('path_length_m', 0.0), ('collisions', 0), ('replans', 0), ('scores', None)):
+                i = bisect.bisect_right(stamps[key], row['ns'])
+                value = self.series[key][i - 1][1] if i else default
+                if key == 'scores':
+                    r.update({k: (value or {}).get(k, 0.0) for k in SCORES})
+                else:
+                    r[key] = value
+            out.append(r)
+        return out
 
     def write(self, status, reason, metrics, rows):
         if self.finished:

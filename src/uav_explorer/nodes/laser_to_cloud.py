@@ -5,7 +5,7 @@ import tf2_ros
 from sensor_msgs.msg import LaserScan, PointCloud2
 
 from uav_explorer import conversions, geometry, lidar
-from uav_explorer.nodes.common import Acknowledger, lookup_transform
+from uav_explorer.nodes.common import Acknowledger, lookup_transform, tf_inputs
 
 
 class LaserToCloud:
@@ -43,7 +43,8 @@ class LaserToCloud:
         self.listener = tf2_ros.TransformListener(self.buffer)
         self.pub = rospy.Publisher('cloud', PointCloud2, queue_size=None, tcp_nodelay=True)
         self.sub = rospy.Subscriber('scan', LaserScan, self.on_scan, queue_size=None, tcp_nodelay=True)
-        self.ack = Acknowledger([self.sub], enabled=bool(rospy.get_param('~lockstep', True)))
+        self.ack = Acknowledger([self.sub] + tf_inputs(self.listener),
+                                enabled=bool(rospy.get_param('~lockstep', True)))
         self.skipped_scans = 0
         self.invalid_beams = 0
         self._directions = {}

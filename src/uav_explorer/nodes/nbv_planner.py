@@ -4,11 +4,10 @@ import rospy
 import tf2_ros
 from geometry_msgs.msg import Point, PoseStamped
 from nav_msgs.msg import Path
-from std_msgs.msg import UInt32
 
 from uav_explorer import astar, conversions, nbv
-from uav_explorer.msg import RegionGrid
-from uav_explorer.nodes.common import Acknowledger, fatal, load_world_or_exit, lookup_transform
+from uav_explorer.msg import Counter, RegionGrid
+from uav_explorer.nodes.common import Acknowledger, fatal, load_world_or_exit, lookup_transform, tf_inputs
 from uav_explorer.srv import PlanPath
 
 
@@ -41,7 +40,7 @@ class NbvPlanner:
         region_grid (uav_explorer/RegionGrid).
 
     Published Topics:
-        plan (nav_msgs/Path); goal (geometry_msgs/PoseStamped); replans (std_msgs/UInt32, latched);
+        plan (nav_msgs/Path); goal (geometry_msgs/PoseStamped); replans (uav_explorer/Counter, latched);
         processed (uav_explorer/Processed).
 
     Services Called:
@@ -77,7 +76,7 @@ class NbvPlanner:
         self.listener = tf2_ros.TransformListener(self.buffer)
         self.plan_pub = rospy.Publisher('plan', Path, queue_size=None, latch=True, tcp_nodelay=True)
         self.goal_pub = rospy.Publisher('goal', PoseStamped, queue_size=None, latch=True)
-        self.replans_pub = rospy.Publisher('replans', UInt32, queue_size=None, latch=True)
+        self.replans_pub = rospy.Publisher('replans', Counter, queue_size=None, latch=True)
         rospy.wait_for_service('plan_path')
         self.plan_path = rospy.ServiceProxy('plan_path', PlanPath, persistent=True)
         self.phase = 'takeoff'
@@ -89,7 +88,7 @@ class NbvPlanner:
         self.fell_back = False
         self.sub = rospy.Subscriber('region_grid', RegionGrid, self.on_grid, queue_size=None,
                                     tcp_nodelay=True)
-        self.ack = Acknowledger([self.sub], upstream='occupancy_grid', clocked=False,
+        self.ack = Acknowledger([self.sub] + tf_inputs(self.listener), upstream='occupancy_grid', clocked=False,
                                 enabled=bool(p('lockstep', True)))
 
     def predefined_params(self, cfg):
@@ -162,7 +161,7 @@ class NbvPlanner:
         allow = (status == RegionGrid.UNKNOWN) if self.allow_unknown else None
         here = astar.nearest_passable(astar.traversable(passable, allow), astar.point_to_region(pos, origin, res))
         self.replans += 1
-        self.replans_pub.publish(UInt32(self.replans))
+        self.replans_pub.publish(Counter(header=conversions.header(ns, self.frame_id), count=self.replans))
         self.goal, self.path_regions = None, []
         if here is None:
             rospy.logwarn_throttle(5.0, 'nbv_planner: no passable Region near %s; hovering' % np.round(pos, 2))

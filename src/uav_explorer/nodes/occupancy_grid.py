@@ -10,7 +10,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 from uav_explorer import conversions
 from uav_explorer.grid import OccupancyGrid
 from uav_explorer.msg import Coverage, RegionGrid
-from uav_explorer.nodes.common import Acknowledger, fatal, load_world_or_exit, lookup_transform
+from uav_explorer.nodes.common import Acknowledger, fatal, load_world_or_exit, lookup_transform, tf_inputs
 
 COLORS = {'occupied': ColorRGBA(0.2, 0.4, 1.0, 0.15), 'frontier': ColorRGBA(1.0, 0.5, 0.0, 0.8),
           'inflated': ColorRGBA(0.8, 0.1, 0.1, 0.08)}
@@ -91,7 +91,7 @@ class OccupancyGridNode:
         self.marker_pub = rospy.Publisher('region_markers', MarkerArray, queue_size=None)
         self.sub = rospy.Subscriber('cloud', PointCloud2, self.on_cloud, queue_size=None,
                                     tcp_nodelay=True)
-        self.ack = Acknowledger([self.sub], enabled=bool(p('lockstep', True)))
+        self.ack = Acknowledger([self.sub] + tf_inputs(self.listener), enabled=bool(p('lockstep', True)))
 
     def on_cloud(self, msg):
         ns = conversions.stamp_ns(msg.header.stamp)

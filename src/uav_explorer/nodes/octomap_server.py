@@ -15,7 +15,7 @@ from std_srvs.srv import Empty, EmptyResponse
 from visualization_msgs.msg import Marker, MarkerArray
 
 from uav_explorer import conversions, mapviz, scoring
-from uav_explorer.nodes.common import Acknowledger, load_world_or_exit, lookup_transform
+from uav_explorer.nodes.common import Acknowledger, load_world_or_exit, lookup_transform, tf_inputs
 from uav_explorer.octomap_merge import MergedInserter
 from uav_explorer.srv import BoundingBoxQuery, BoundingBoxQueryResponse, SaveMap, SaveMapResponse
 
@@ -108,7 +108,7 @@ class OctomapServer:
         rospy.Service('~save_map', SaveMap, self.on_save)
         rospy.Service('~reset', Empty, self.on_reset)
         rospy.Service('~clear_bbx', BoundingBoxQuery, self.on_clear_bbx)
-        self.ack = Acknowledger([self.sub], enabled=bool(p('lockstep', True)))
+        self.ack = Acknowledger([self.sub] + tf_inputs(self.listener), enabled=bool(p('lockstep', True)))
 
     def _new_inserter(self):
         lo, hi = self.bbx if self.bbx is not None else (None, None)
