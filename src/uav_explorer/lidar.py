@@ -54,3 +54,24 @@ def polar_to_cartesian(ranges, angle_min, angle_increment):
     """
     r = np.asarray(ranges, dtype=np.float64)
     return beam_directions(angle_min, angle_increment, len(r)) * r[:, None]
+
+
+def split_cloud(points, returned, origin, reach):
+    """Splits a laser_to_cloud cloud into what a map integrates.
+
+    Args:
+        points (np.ndarray): (N, 3) [m]. returned (np.ndarray): (N,) bool, the `ret` field.
+        origin (np.ndarray): (3,) sensor origin [m].
+        reach (float): [m] how far a beam without return clears.
+
+    Returns:
+        (hits (H, 3), clear_ends (M, 3), nonfinite (int)): the hits; the no-return beams' ends moved
+        to `reach` from the origin along their beams; how many non-finite points were dropped.
+    """
+    finite = np.all(np.isfinite(points), axis=1)
+    hits = points[finite & returned]
+    ends = points[finite & ~returned]
+    if len(ends):
+        d = ends - origin
+        ends = origin + d * (reach / np.maximum(np.linalg.norm(d, axis=1), 1e-9))[:, None]
+    return hits, ends, int((~finite).sum())

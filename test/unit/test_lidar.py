@@ -56,3 +56,13 @@ def test_quaternion_matrix_round_trip():
         np.testing.assert_allclose(geometry.matrix_to_quaternion(geometry.quaternion_to_matrix(q)), q, atol=1e-9)
     r = geometry.rpy_to_matrix([0.1, -0.2, 0.3])
     np.testing.assert_allclose(r @ r.T, np.eye(3), atol=1e-12)
+
+
+def test_split_cloud_keeps_hits_moves_no_returns_to_reach_and_drops_nonfinite():
+    origin = np.array([1.0, 1.0, 1.0])
+    pts = np.array([[2.0, 1.0, 1.0], [1.0, 31.0, 1.0], [np.nan, 0.0, 0.0], [1.0, 1.0, 4.0]])
+    ret = np.array([True, False, False, True])
+    hits, ends, bad = lidar.split_cloud(pts, ret, origin, 10.0)
+    np.testing.assert_array_equal(hits, [[2, 1, 1], [1, 1, 4]])
+    np.testing.assert_allclose(ends, [[1, 11, 1]])
+    assert bad == 1

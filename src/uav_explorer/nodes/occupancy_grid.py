@@ -1,5 +1,4 @@
 """The `occupancy_grid` node: the paper's two-level grid (Cells and Regions), frontiers, coverage."""
-import numpy as np
 import rospy
 import tf2_ros
 from geometry_msgs.msg import Point
@@ -7,7 +6,7 @@ from sensor_msgs.msg import PointCloud2
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
-from uav_explorer import conversions
+from uav_explorer import conversions, lidar
 from uav_explorer.grid import OccupancyGrid
 from uav_explorer.msg import Coverage, RegionGrid
 from uav_explorer.nodes.common import Acknowledger, fatal, load_world_or_exit, lookup_transform, tf_inputs
@@ -118,15 +117,10 @@ class OccupancyGridNode:
                                    % (msg.header.stamp.to_sec(), e))
             return
         origin = conversions.transform_to_matrix(tf)[:3, 3]
-        finite = np.all(np.isfinite(points), axis=1)
-        hits = points[finite & returned]
-        ends = points[finite & ~returned]
-        if len(ends):
-            d = ends - origin
-            ends = origin + d * (self.clear_range / np.maximum(np.linalg.norm(d, axis=1), 1e-9))[:, None]
+        hits, ends, nonfinite = lidar.split_cloud(points, returned, origin, self.clear_range)
         before = self.grid.outside_points
         self.grid.integrate(origin, hits, ends)
-        bad = int((~finite).sum()) + self.grid.outside_points - before
+        bad = nonfinite + self.grid.outside_points - before
         if bad:
             self.skipped_points += bad
             rospy.logwarn_throttle(10.0, 'occupancy_grid: %d points skipped so far (NaN or outside the bounds)'

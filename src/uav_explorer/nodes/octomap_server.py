@@ -14,7 +14,7 @@ from std_msgs.msg import ColorRGBA
 from std_srvs.srv import Empty, EmptyResponse
 from visualization_msgs.msg import Marker, MarkerArray
 
-from uav_explorer import conversions, mapviz, scoring
+from uav_explorer import conversions, geometry, lidar, mapviz, scoring
 from uav_explorer.nodes.common import Acknowledger, load_world_or_exit, lookup_transform, tf_inputs
 from uav_explorer.octomap_merge import MergedInserter
 from uav_explorer.srv import BoundingBoxQuery, BoundingBoxQueryResponse, SaveMap, SaveMapResponse
@@ -131,24 +131,18 @@ class OctomapServer:
             if msg.header.frame_id != self.frame_id:
                 cloud_tf = lookup_transform(self.buffer, self.frame_id, msg.header.frame_id, msg.header.stamp,
                                             self.tf_timeout)
-                points = points @ conversions.transform_to_matrix(cloud_tf)[:3, :3].T \
-                    + conversions.transform_to_matrix(cloud_tf)[:3, 3]
+                points = geometry.apply(conversions.transform_to_matrix(cloud_tf), points)
         except (ValueError, tf2_ros.TransformException) as e:
             self.skipped_clouds += 1
             rospy.logwarn_throttle(5.0, 'octomap_server: cloud at %.3f s skipped (%s); %d so far'
                                    % (msg.header.stamp.to_sec(), e, self.skipped_clouds))
             return
         origin = conversions.transform_to_matrix(tf)[:3, 3]
-        finite = np.all(np.isfinite(points), axis=1)
-        if not finite.all():
-            self.nonfinite_points += int((~finite).sum())
+        reach = self.max_range if self.max_range > 0 else self.clear_range
+        hits, ends, nonfinite = lidar.split_cloud(points, returned, origin, reach)
+        if nonfinite:
+            self.nonfinite_points += nonfinite
             rospy.logwarn_throttle(10.0, 'octomap_server: %d non-finite points skipped so far' % self.nonfinite_points)
-        hits = points[finite & returned]
-        ends = points[finite & ~returned]
-        if len(ends):
-            reach = self.max_range if self.max_range > 0 else self.clear_range
-            d = ends - origin
-            ends = origin + d * (reach / np.maximum(np.linalg.norm(d, axis=1), 1e-9))[:, None]
         self.inserter.add_scan(origin, hits, ends)
 
     def occupied(self):
