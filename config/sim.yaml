@@ -1,5 +1,6 @@
 # sim node (pybullet quadrotor + Hokuyo UTM-30LX, as hector_quadrotor). Loaded inside <node>.
 physics_rate: 200.0          # [Hz]
+ray_threads: 0               # rayTestBatch threads (0: all cores); results do not depend on it
 state_rate: 100.0            # [Hz] ground_truth/state and /tf
 sync_period: 0.05            # [s] lock-step sync points (a multiple of the scan and state periods)
 world_frame: world

@@ -65,7 +65,7 @@ class SimNode:
         try:
             self.sim = Simulator(self.world, seed=int(p('seed', 0)), physics_rate=float(p('physics_rate', 200.0)),
                                  state_rate=float(p('state_rate', 100.0)), laser=laser, flight=flight,
-                                 gui=bool(p('gui', False)))
+                                 gui=bool(p('gui', False)), ray_threads=int(p('ray_threads', 0)))
             self.sync_every = int(round(float(p('sync_period', 0.05)) * self.sim.physics_rate))
             if self.sync_every < 1 or self.sync_every % self.sim.scan_every or self.sync_every % self.sim.state_every:
                 raise ValueError('~sync_period must be a multiple of the scan and state periods')

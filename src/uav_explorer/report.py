@@ -1,0 +1,577 @@
+"""The sweep report (DESIGN.md §5-§6): tables, the paper's claims put to a test, coverage curves.
+
+ROS-free (numpy, scipy, matplotlib with the Agg backend, PyYAML). A sweep directory DIR holds one
+trial per DIR/<world>/<strategy>/<seed>/ with ``summary.json`` and ``coverage.csv``.
+:func:`write_report` turns it into::
+
+    DIR/table.md                     the tables and claims, for a human
+    DIR/table.csv                    world,strategy,metric,n,mean,ci95,paper - one row per cell and metric
+    DIR/curves_<world>.png           mesh coverage vs sim time (the paper's Fig. 6), mean and 95 % CI band
+    DIR/completeness_<world>.png     target and surface completeness vs sim time, the same way
+
+Conventions:
+
+- Only trials with ``"status": "ok"`` enter means, tests and curves; the others are counted as failed.
+- Fractions (coverages, completenesses, accuracy) are reported in percent, differences in percentage
+  points (pp); ``table.csv`` uses the same units. ``collisions``, ``path_length_m`` [m], ``replans``
+  and ``rtf`` keep theirs.
+- Intervals are 95 %: Student t over seeds for a mean (:func:`mean_ci`), a percentile bootstrap for a
+  difference of means (:func:`bootstrap_diff_ci`).
+- A claim holds when the one-sided Welch test in the paper's direction gives p < :data:`ALPHA`.
+
+Run as ``python -m uav_explorer.report DIR [--paper FILE]``.
+"""
+import argparse
+import csv
+import glob
+import io
+import json
+import logging
+import math
+import os
+import tempfile
+import warnings
+from collections import namedtuple
+
+import matplotlib
+matplotlib.use('Agg')  # sweeps run headless; must precede the pyplot import
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import yaml  # noqa: E402
+from scipy import stats  # noqa: E402
+
+from uav_explorer.nbv import STRATEGIES  # noqa: E402
+from uav_explorer.trial import write_atomic  # noqa: E402
+
+LOG = logging.getLogger(__name__)
+
+#: Significance level of the claims' one-sided tests.
+ALPHA = 0.05
+#: The paper file shipped with the package.
+DEFAULT_PAPER = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', 'config',
+                             'paper_table2.yaml')
+#: summary.json metrics that are fractions 0..1, reported in percent.
+FRACTIONS = ('mesh_coverage', 'cell_coverage', 'surface_completeness', 'target_completeness',
+             'surface_accuracy')
+#: The metrics of the per-metric tables of table.md (and of the figures).
+TABLE_METRICS = ('mesh_coverage', 'target_completeness', 'surface_completeness')
+#: The metrics of table.csv, in order.
+CSV_METRICS = TABLE_METRICS + ('cell_coverage', 'surface_accuracy', 'collisions', 'path_length_m',
+                               'replans', 'rtf')
+#: The keys a paper claim of each kind needs (config/paper_table2.yaml).
+CLAIM_KEYS = {'beats': ('world', 'a', 'b'), 'best': ('worlds', 'a', 'against')}
+#: Sim-time step of the common grid the curves are interpolated onto [s].
+CURVE_STEP = 1.0
+
+#: A cell's statistic: n values, their mean and the 95 % CI half-width (both in report units).
+Stat = namedtuple('Stat', 'n mean ci95')
+
+
+def load_trials(out_dir):
+    """Every trial of a sweep directory.
+
+    Args:
+        out_dir (str): the sweep directory DIR; trials are DIR/<world>/<strategy>/<seed>/summary.json.
+
+    Returns:
+        list of dict: each summary plus ``'dir'`` (the trial directory), sorted by path. ``world``,
+        ``strategy`` and ``seed`` come from the path where the summary lacks them.
+
+    Raises:
+        ValueError: a summary.json is not a JSON object (the message names the file).
+    """
+    trials = []
+    for path in sorted(glob.glob(os.path.join(out_dir, '*', '*', '*', 'summary.json'))):
+        try:
+            with open(path) as f:
+                summary = json.load(f)
+        except ValueError as e:
+            raise ValueError('%s: malformed summary.json (%s)' % (path, e)) from None
+        if not isinstance(summary, dict):
+            raise ValueError('%s: malformed summary.json (not a JSON object)' % path)
+        folder = os.path.dirname(path)
+        parts = folder.split(os.sep)
+        summary.setdefault('world', parts[-3])
+        summary.setdefault('strategy', parts[-2])
+        summary.setdefault('seed', int(parts[-1]) if parts[-1].isdigit() else parts[-1])
+        summary['dir'] = folder
+        trials.append(summary)
+    return trials
+
+
+def load_paper(path=None):
+    """The paper's Table II cells and claims (the format of config/paper_table2.yaml).
+
+    Args:
+        path (str or None): a YAML file; None for the shipped one (an empty paper if it is missing).
+
+    Returns:
+        dict: ``{'table2': {metric: {world: {strategy: percent or None}}}, 'claims': [dict, ...]}``.
+
+    Raises:
+        OSError: an explicit path cannot be read. ValueError: the file is not a YAML mapping.
+    """
+    if path is None:
+        if not os.path.isfile(DEFAULT_PAPER):
+            LOG.warning('no paper file at %s: no paper numbers, no claims', DEFAULT_PAPER)
+            return {'table2': {}, 'claims': []}
+        path = DEFAULT_PAPER
+    with open(path) as f:
+        try:
+            paper = yaml.safe_load(f)
+        except yaml.YAMLError as e:
+            raise ValueError('%s: malformed paper file (%s)' % (path, e)) from None
+    if not isinstance(paper, dict):
+        raise ValueError('%s: malformed paper file (not a mapping)' % path)
+    paper.setdefault('table2', {})
+    paper.setdefault('claims', [])
+    return paper
+
+
+def mean_ci(values, level=0.95):
+    """Mean and confidence-interval half-width (Student t with n - 1 degrees of freedom).
+
+    Args:
+        values (array-like): (n,) samples, one per seed.
+        level (float): confidence level of the interval.
+
+    Returns:
+        tuple: (mean, half_width); half_width is nan for n < 2, both are nan for n = 0.
+    """
+    x = np.asarray(values, dtype=float)
+    if x.size == 0:
+        return math.nan, math.nan
+    if x.size < 2:
+        return float(x[0]), math.nan
+    half = stats.t.ppf(0.5 + level / 2, x.size - 1) * x.std(ddof=1) / math.sqrt(x.size)
+    return float(x.mean()), float(half)
+
+
+def welch(a, b):
+    """Welch's t-test that mean(a) > mean(b) (one-sided, unequal variances).
+
+    When every value of a is the same and every value of b is the same (identical deterministic
+    runs: the trials are reproducible to the seed and some strategies ignore it), the t statistic is
+    0/0. The sample means are then the exact outcomes, so p is 0.0 if mean(a) > mean(b), else 1.0.
+
+    Args:
+        a, b (array-like): (n,) and (m,) samples.
+
+    Returns:
+        tuple: (mean(a) - mean(b), p); p is nan when either sample has fewer than 2 values.
+    """
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    if a.size == 0 or b.size == 0:
+        return math.nan, math.nan
+    diff = float(a.mean() - b.mean())
+    if a.size < 2 or b.size < 2:
+        return diff, math.nan
+    if np.ptp(a) == 0 and np.ptp(b) == 0:
+        return diff, 0.0 if a[0] > b[0] else 1.0
+    with warnings.catch_warnings():
+        # one constant sample (a deterministic strategy) is fine for Welch; scipy warns all the same
+        warnings.simplefilter('ignore', RuntimeWarning)
+        return diff, float(stats.ttest_ind(a, b, equal_var=False, alternative='greater').pvalue)
+
+
+def bootstrap_diff_ci(a, b, seed=0, n=10000, level=0.95):
+    """Percentile-bootstrap interval of mean(a) - mean(b), each sample resampled on its own.
+
+    Args:
+        a, b (array-like): (n_a,) and (n_b,) samples.
+        seed (int): seed of the resampling; the same inputs and seed give the same interval.
+        n (int): number of bootstrap resamples.
+        level (float): confidence level.
+
+    Returns:
+        tuple: (low, high), nan if a sample is empty.
+    """
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    if a.size == 0 or b.size == 0:
+        return math.nan, math.nan
+    rng = np.random.default_rng(seed)
+    diffs = (a[rng.integers(0, a.size, (n, a.size))].mean(axis=1)
+             - b[rng.integers(0, b.size, (n, b.size))].mean(axis=1))
+    lo, hi = np.percentile(diffs, [50 * (1 - level), 50 * (1 + level)])
+    return float(lo), float(hi)
+
+
+def _ok(trials, world, strategy):
+    return [t for t in trials if t['world'] == world and t['strategy'] == strategy
+            and t.get('status') == 'ok']
+
+
+def _values(trials, world, strategy, metric):
+    """(n,) values of metric over the ok trials of a cell (percent for fractions), skipping missing."""
+    scale = 100.0 if metric in FRACTIONS else 1.0
+    return np.array([t[metric] * scale for t in _ok(trials, world, strategy)
+                     if isinstance(t.get(metric), (int, float)) and math.isfinite(t[metric])], dtype=float)
+
+
+def _layout(trials, paper=None):
+    """Worlds (the paper's order first, then by name) and strategies (nbv.STRATEGIES first) present."""
+    def ordered(names, first):
+        first = list(first)
+        return sorted(set(names), key=lambda n: (first.index(n) if n in first else len(first), n))
+    paper_worlds = ((paper or {}).get('table2') or {}).get('mesh_coverage') or {}
+    return (ordered((t['world'] for t in trials), paper_worlds),
+            ordered((t['strategy'] for t in trials), STRATEGIES))
+
+
+def _paper_cell(paper, metric, world, strategy):
+    cell = (((paper or {}).get('table2') or {}).get(metric) or {}).get(world) or {}
+    value = cell.get(strategy)
+    return float(value) if isinstance(value, (int, float)) else None
+
+
+def table(trials, paper):
+    """One row per world x strategy that has trials.
+
+    Args:
+        trials (list of dict): from :func:`load_trials`.
+        paper (dict or None): from :func:`load_paper`.
+
+    Returns:
+        list of dict: ``world``, ``strategy``, ``n_ok``, ``n_failed``; for every metric of
+        :data:`CSV_METRICS` a :data:`Stat` (mesh_coverage, ... in percent); ``collisions_sum`` and
+        ``collisions_max`` over the ok trials; ``rtf`` mean; ``paper``: {metric: percent or None}.
+    """
+    rows = []
+    worlds, strategies = _layout(trials, paper)
+    for world in worlds:
+        for strategy in strategies:
+            cell = [t for t in trials if t['world'] == world and t['strategy'] == strategy]
+            if not cell:
+                continue
+            ok = _ok(trials, world, strategy)
+            row = {'world': world, 'strategy': strategy, 'n_ok': len(ok), 'n_failed': len(cell) - len(ok)}
+            for metric in CSV_METRICS:
+                x = _values(trials, world, strategy, metric)
+                row[metric] = Stat(x.size, *mean_ci(x))
+            collisions = _values(trials, world, strategy, 'collisions')
+            row['collisions_sum'] = int(collisions.sum()) if collisions.size else None
+            row['collisions_max'] = int(collisions.max()) if collisions.size else None
+            row['paper'] = {m: _paper_cell(paper, m, world, strategy) for m in CSV_METRICS}
+            rows.append(row)
+    return rows
+
+
+def _missing(trials, world, strategy, n):
+    failed = sum(1 for t in trials if t['world'] == world and t['strategy'] == strategy
+                 and t.get('status') != 'ok')
+    return '%s/%s has %d ok trial%s%s (needs >= 2)' % (world, strategy, n, '' if n == 1 else 's',
+                                                       ', %d failed' % failed if failed else '')
+
+
+def _compare(trials, world, a, b, metric):
+    """Welch and bootstrap of a vs b in one world; ``missing`` lists cells with < 2 ok trials."""
+    xa, xb = _values(trials, world, a, metric), _values(trials, world, b, metric)
+    missing = [_missing(trials, world, s, x.size) for s, x in ((a, xa), (b, xb)) if x.size < 2]
+    if missing:
+        return {'missing': missing}
+    diff, p = welch(xa, xb)
+    return {'missing': [], 'world': world, 'b': b, 'diff': diff, 'ci': bootstrap_diff_ci(xa, xb), 'p': p,
+            'exact': np.ptp(xa) == 0 and np.ptp(xb) == 0}
+
+
+def claims(trials, paper, alpha=ALPHA):
+    """Tests the paper's claims on the ok trials.
+
+    A ``beats`` claim (mean(a) > mean(b) in one world) holds when the one-sided Welch p < alpha. A
+    ``best`` claim (a above every strategy of ``against`` in every world of ``worlds``) holds when
+    every one of those one-sided tests gives p < alpha (an intersection-union test: no multiplicity
+    correction is needed); its ``p`` is the largest p, its difference the smallest margin.
+
+    Args:
+        trials (list of dict): from :func:`load_trials`.
+        paper (dict or None): from :func:`load_paper`; its ``claims`` are tested in order.
+        alpha (float): significance level.
+
+    Returns:
+        list of dict: ``claim`` (text), ``kind``, ``metric``, ``world``, ``a``, ``b``, ``diff_pp``
+        (measured mean(a) - mean(b) [pp]), ``diff_ci_pp`` ((low, high) 95 % bootstrap [pp]),
+        ``paper_diff_pp`` (float or None), ``paper_in_ci`` (bool, or None when there is nothing to
+        compare), ``p``, ``holds`` (bool, or None when not testable: a cell needed has < 2 ok trials)
+        and ``why``.
+
+    Raises:
+        ValueError: a claim of unknown kind or without the keys of its kind.
+    """
+    out = []
+    for c in (paper or {}).get('claims') or []:
+        kind, metric = c.get('kind', 'beats'), c.get('metric', 'mesh_coverage')
+        if kind not in CLAIM_KEYS:
+            raise ValueError('paper claim %r: unknown kind %r (beats or best)' % (c.get('text'), kind))
+        lacking = [k for k in CLAIM_KEYS[kind] if k not in c]
+        if lacking:
+            raise ValueError('paper claim %r lacks %s' % (c.get('text'), ', '.join(lacking)))
+        if kind == 'beats':
+            worlds, against = [c['world']], [c['b']]
+        else:
+            worlds, against = list(c['worlds']), [s for s in c['against'] if s != c['a']]
+        paper_diff = c.get('difference_pp')
+        r = {'claim': c.get('text', ''), 'kind': kind, 'metric': metric, 'world': ', '.join(worlds),
+             'a': c['a'], 'b': ', '.join(against), 'diff_pp': math.nan, 'diff_ci_pp': (math.nan, math.nan),
+             'paper_diff_pp': None if paper_diff is None else float(paper_diff), 'paper_in_ci': None,
+             'p': math.nan, 'holds': None, 'why': ''}
+        tests = [_compare(trials, w, c['a'], b, metric) for w in worlds for b in against]
+        missing = [m for t in tests for m in t['missing']]
+        if missing:
+            r['why'] = 'not testable: ' + '; '.join(dict.fromkeys(missing))
+            out.append(r)
+            continue
+        worst = max(tests, key=lambda t: t['p'])
+        closest = min(tests, key=lambda t: t['diff'])
+        failing = [t for t in tests if not t['p'] < alpha]
+        r.update(diff_pp=closest['diff'], diff_ci_pp=closest['ci'], p=worst['p'], holds=not failing)
+        if r['paper_diff_pp'] is not None:
+            lo, hi = closest['ci']
+            r['paper_in_ci'] = bool(lo <= r['paper_diff_pp'] <= hi)
+        where = (lambda t: '%s in %s' % (t['b'], t['world'])) if kind == 'best' else (lambda t: t['b'])
+        if not failing:
+            r['why'] = 'p = %.3g < %g' % (worst['p'], alpha)
+            if kind == 'best':
+                r['why'] += ' against all %d; closest: %s (%+.1f pp)' % (len(tests), where(closest),
+                                                                       closest['diff'])
+        else:
+            r['why'] = '; '.join('p = %.3g >= %g: %s not significantly above %s (%+.1f pp)'
+                                 % (t['p'], alpha, c['a'], where(t), t['diff']) for t in failing)
+        if any(t['exact'] for t in tests):
+            r['why'] += ' (constant samples, deterministic runs: exact comparison of the means)'
+        out.append(r)
+    return out
+
+
+def _num(x, fmt='%.1f'):
+    return 'n/a' if x is None or (isinstance(x, float) and math.isnan(x)) else fmt % x
+
+
+def _cell(row, metric):
+    if row is None:
+        return '—'
+    s, paper = row[metric], row['paper'][metric]
+    value = '—' if s.n == 0 else '%s ± %s' % (_num(s.mean), _num(s.ci95))
+    return '%s (paper %s)' % (value, _num(paper))
+
+
+def _seed_text(seeds):
+    if seeds and all(isinstance(s, int) for s in seeds) and seeds == list(range(seeds[0], seeds[-1] + 1)) \
+            and len(seeds) > 2:
+        return '%d–%d' % (seeds[0], seeds[-1])
+    return ', '.join(str(s) for s in seeds)
+
+
+def markdown(out_dir, trials, rows, claim_rows):
+    """table.md text: per-metric tables, collisions and RTF, the claims, seeds and durations."""
+    worlds = list(dict.fromkeys(r['world'] for r in rows))
+    strategies = list(dict.fromkeys(r['strategy'] for r in rows))
+    by_cell = {(r['world'], r['strategy']): r for r in rows}
+    n_ok = sum(r['n_ok'] for r in rows)
+    seeds = sorted({t['seed'] for t in trials}, key=lambda s: (not isinstance(s, int), str(s).zfill(12)))
+    durations = sorted({t.get('duration') for t in trials}, key=lambda d: (d is None, d or 0))
+    dur_text = ', '.join('unknown' if d is None else '%g s' % d for d in durations)
+    lines = ['# Sweep report: %s' % os.path.basename(os.path.abspath(out_dir)), '',
+             '%d trials (%d ok, %d failed); worlds: %s; strategies: %s.'
+             % (len(trials), n_ok, len(trials) - n_ok, ', '.join(worlds), ', '.join(strategies)),
+             '%d seeds (%s); sim duration: %s.' % (len(seeds), _seed_text(seeds), dur_text)]
+    if len(durations) > 1:
+        lines.append('**The trials have differing durations (%s): means and curves mix trials of '
+                     'different lengths.**' % dur_text)
+    lines += ['', 'Cells: mean ± 95 % CI half-width (Student t over the ok seeds) [%]; failed trials are '
+              'excluded. "paper": Table II of "Autonomous 3D Reconstruction with UAVs" (n/a: not available).']
+    for metric in TABLE_METRICS:
+        lines += ['', '## %s [%%]' % metric, '', '| strategy | %s |' % ' | '.join(worlds),
+                  '|---|%s' % ('---|' * len(worlds))]
+        lines += ['| %s | %s |' % (s, ' | '.join(_cell(by_cell.get((w, s)), metric) for w in worlds))
+                  for s in strategies]
+    lines += ['', '## Trials, collisions and real-time factor', '',
+              '| world | strategy | ok | failed | collisions (sum) | collisions (max per trial) | RTF (mean) |',
+              '|---|---|---|---|---|---|---|']
+    lines += ['| %s | %s | %d | %d | %s | %s | %s |'
+              % (r['world'], r['strategy'], r['n_ok'], r['n_failed'], _num(r['collisions_sum'], '%d'),
+                 _num(r['collisions_max'], '%d'), _num(r['rtf'].mean, '%.2f')) for r in rows]
+    lines += ['', '## The paper\'s claims', '',
+              'Δ = mean(a) − mean(b) in percentage points (pp), with a 95 %% percentile-bootstrap CI; a claim '
+              'holds when the one-sided Welch t-test in the paper\'s direction gives p < %g.' % ALPHA, '',
+              '| claim | world | a | b | measured Δ [pp] (95 % CI) | paper Δ [pp] | paper Δ in CI | p | verdict '
+              '| why |',
+              '|---|---|---|---|---|---|---|---|---|---|']
+    verdicts = {True: 'holds', False: 'does not hold', None: 'not testable'}
+    for c in claim_rows:
+        lo, hi = c['diff_ci_pp']
+        measured = 'n/a' if math.isnan(c['diff_pp']) else '%+.1f [%+.1f, %+.1f]' % (c['diff_pp'], lo, hi)
+        in_ci = {True: 'yes', False: 'no', None: 'n/a'}[c['paper_in_ci']]
+        lines.append('| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |' % (
+            c['claim'], c['world'], c['a'], c['b'], measured, _num(c['paper_diff_pp'], '%g'), in_ci,
+            _num(c['p'], '%.3g'), verdicts[c['holds']], c['why']))
+    if not claim_rows:
+        lines.append('| (no claims in the paper file) | | | | | | | | | |')
+    return '\n'.join(lines) + '\n'
+
+
+def csv_text(rows):
+    """table.csv text: world,strategy,metric,n,mean,ci95,paper; units as in the module docstring."""
+    out = io.StringIO()
+    w = csv.writer(out, lineterminator='\n')
+    w.writerow(('world', 'strategy', 'metric', 'n', 'mean', 'ci95', 'paper'))
+    for r in rows:
+        for metric in CSV_METRICS:
+            s, paper = r[metric], r['paper'][metric]
+            w.writerow((r['world'], r['strategy'], metric, s.n,
+                        *('' if v is None or math.isnan(v) else '%.6g' % v for v in (s.mean, s.ci95, paper))))
+    return out.getvalue()
+
+
+def load_curve(trial_dir, metrics=TABLE_METRICS):
+    """A trial's coverage.csv as arrays; empty values count as 0.
+
+    Returns:
+        tuple or None: (t (T,) sim time [s], {metric: (T,) percent}), sorted by t; None (with a
+        warning) when the file is missing, empty or lacks a column.
+    """
+    path = os.path.join(trial_dir, 'coverage.csv')
+    try:
+        with open(path, newline='') as f:
+            rows = list(csv.DictReader(f))
+        cols = {k: np.array([float(r[k] or 0) for r in rows]) for k in ('t',) + tuple(metrics)}
+    except (OSError, KeyError, ValueError, TypeError) as e:
+        LOG.warning('%s: no usable curve (%s: %s)', path, type(e).__name__, e)
+        return None
+    if not rows:
+        LOG.warning('%s: no rows', path)
+        return None
+    order = np.argsort(cols['t'], kind='stable')
+    return cols.pop('t')[order], {k: 100.0 * v[order] for k, v in cols.items()}
+
+
+def _band(curves, grid, metric):
+    """Mean and 95 % CI half-width (None for one curve) over curves interpolated onto grid."""
+    y = np.array([np.interp(grid, t, c[metric]) for t, c in curves])
+    if len(y) < 2:
+        return y[0], None
+    return y.mean(axis=0), stats.t.ppf(0.975, len(y) - 1) * y.std(axis=0, ddof=1) / math.sqrt(len(y))
+
+
+def _write_bytes_atomic(path, data):
+    """Writes data (bytes) to path through a temporary file in the same folder and a rename."""
+    folder = os.path.dirname(os.path.abspath(path))
+    fd, tmp = tempfile.mkstemp(prefix='.' + os.path.basename(path) + '.', dir=folder)
+    try:
+        with os.fdopen(fd, 'wb') as f:
+            f.write(data)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def plot_world(trials, world, out_dir, strategies):
+    """Writes curves_<world>.png and completeness_<world>.png (mean line, 95 % CI band over seeds).
+
+    Every ok trial's coverage.csv is interpolated onto a grid every :data:`CURVE_STEP` s up to the end
+    of the world's shortest trial, so every mean is over the same seeds at every time.
+
+    Args:
+        trials (list of dict): from :func:`load_trials`.
+        world (str): the world to plot.
+        out_dir (str): where the figures go.
+        strategies (list of str): the order of strategies, which fixes their colours across figures.
+
+    Returns:
+        list of str: the paths written; empty when no ok trial of the world has a usable curve.
+    """
+    curves = {s: [c for c in (load_curve(t['dir']) for t in _ok(trials, world, s)) if c is not None]
+              for s in strategies}
+    curves = {s: c for s, c in curves.items() if c}
+    if not curves:
+        LOG.warning('%s: no ok trial with a coverage.csv, no figures', world)
+        return []
+    end = min(t[-1] for cs in curves.values() for t, _ in cs)
+    grid = np.arange(0.0, end + 1e-9, CURVE_STEP)
+    counts = sorted({len(c) for c in curves.values()})
+    seeds = '%d seed%s' % (counts[0], '' if counts == [1] else 's') if len(counts) == 1 \
+        else '%d–%d seeds' % (counts[0], counts[-1])
+    paths = []
+    for name, metrics in (('curves', ('mesh_coverage',)),
+                          ('completeness', ('target_completeness', 'surface_completeness'))):
+        fig, axes = plt.subplots(1, len(metrics), figsize=(6.5 * len(metrics), 4.5), squeeze=False)
+        try:
+            for ax, metric in zip(axes[0], metrics):
+                for s, cs in curves.items():
+                    colour = 'C%d' % (strategies.index(s) % 10)
+                    mean, half = _band(cs, grid, metric)
+                    ax.plot(grid, mean, color=colour, label='%s (n=%d)' % (s, len(cs)))
+                    if half is not None:   # a fraction's band ends at 0 and 100 %
+                        ax.fill_between(grid, np.clip(mean - half, 0, 100), np.clip(mean + half, 0, 100),
+                                        color=colour, alpha=0.2, linewidth=0)
+                ax.set_xlabel('sim time [s]')
+                ax.set_ylabel('%s [%%]' % metric.replace('_', ' '))
+                ax.set_xlim(0.0, max(grid[-1], CURVE_STEP))
+                ax.grid(alpha=0.3)
+                ax.legend(loc='lower right')
+            what = 'mesh coverage' if name == 'curves' else 'target and surface completeness'
+            fig.suptitle('%s: %s vs sim time, mean and 95 %% CI over %s' % (world, what, seeds))
+            fig.tight_layout()
+            buf = io.BytesIO()
+            fig.savefig(buf, format='png', dpi=110)
+        finally:
+            plt.close(fig)
+        path = os.path.join(out_dir, '%s_%s.png' % (name, world))
+        _write_bytes_atomic(path, buf.getvalue())
+        paths.append(path)
+    return paths
+
+
+def write_report(out_dir, paper_path=None):
+    """Writes table.md, table.csv and the figures of a sweep directory, each atomically.
+
+    Args:
+        out_dir (str): the sweep directory.
+        paper_path (str or None): the paper file; None for config/paper_table2.yaml.
+
+    Returns:
+        list of str: the paths written.
+
+    Raises:
+        ValueError: no trials under out_dir, a malformed summary.json or paper file.
+        OSError: a file cannot be read or written.
+    """
+    trials = load_trials(out_dir)
+    if not trials:
+        raise ValueError('no trials under %s (expected %s)' % (
+            out_dir, os.path.join(out_dir, '<world>', '<strategy>', '<seed>', 'summary.json')))
+    paper = load_paper(paper_path)
+    rows = table(trials, paper)
+    paths = []
+    for name, text in (('table.md', markdown(out_dir, trials, rows, claims(trials, paper))),
+                       ('table.csv', csv_text(rows))):
+        paths.append(os.path.join(out_dir, name))
+        write_atomic(paths[-1], text)
+    worlds, strategies = _layout(trials, paper)
+    for world in worlds:
+        paths += plot_world(trials, world, out_dir, strategies)
+    return paths
+
+
+def main(argv=None):
+    """``python -m uav_explorer.report DIR [--paper FILE]``: writes the report, prints the paths."""
+    parser = argparse.ArgumentParser(prog='python -m uav_explorer.report',
+                                     description='Tables, claims and coverage curves of a sweep directory.')
+    parser.add_argument('dir', metavar='DIR', help='the sweep: DIR/<world>/<strategy>/<seed>/summary.json')
+    parser.add_argument('--paper', metavar='FILE', help='paper cells and claims (default: %s)'
+                        % os.path.normpath(DEFAULT_PAPER))
+    args = parser.parse_args(argv)
+    logging.basicConfig(level=logging.WARNING, format='%(levelname)s %(name)s: %(message)s')
+    if not os.path.isdir(args.dir):
+        raise SystemExit('report: %s is not a directory' % args.dir)
+    try:
+        paths = write_report(args.dir, args.paper)
+    except (OSError, ValueError) as e:
+        raise SystemExit('report: %s' % e) from None
+    for path in paths:
+        print(path)
+
+
+if __name__ == '__main__':
+    main()

@@ -1,0 +1,220 @@
+"""The sweep report (uav_explorer.report): statistics, the paper's claims, table.md/table.csv, figures."""
+import csv
+import json
+import math
+import os
+
+import numpy as np
+import pytest
+
+from uav_explorer import report
+
+FR_SINGLE = [0.90, 0.92, 0.94]    # single_target/frontier_random: 92.0 ± 4.3027 * 2 / sqrt(3) = 5.0 %
+
+
+def add_trial(root, world, strategy, seed, status='ok', duration=570.0, curve=True, **metrics):
+    """A trial directory with summary.json and a short coverage.csv ramping up to mesh_coverage."""
+    folder = root / world / strategy / str(seed)
+    folder.mkdir(parents=True)
+    summary = {'status': status, 'reason': '' if status == 'ok' else 'sim died', 'world': world,
+               'strategy': strategy, 'seed': seed, 'duration': duration, 'collisions': 0, 'rtf': 2.5}
+    summary.update(metrics)
+    (folder / 'summary.json').write_text(json.dumps(summary))
+    if curve:
+        end = metrics.get('mesh_coverage', 0.5)
+        lines = ['t,mesh_coverage,cell_coverage,surface_completeness,target_completeness,surface_accuracy,'
+                 'occupied_voxels,collisions,path_length_m,replans',
+                 '0.25,,,,,,,,,']                       # early rows may be empty
+        lines += ['%g,%g,%g,%g,%g,1,100,0,%g,1' % (t, end * t / 10, end * t / 10, 0.5 * t / 10, 0.6 * t / 10, t)
+                  for t in np.arange(0.5, 10.01, 0.25)]
+        (folder / 'coverage.csv').write_text('\n'.join(lines) + '\n')
+    return folder
+
+
+def sweep(root, cells, **kw):
+    """cells: {(world, strategy): [mesh_coverage per seed]}."""
+    for (world, strategy), values in cells.items():
+        for seed, v in enumerate(values):
+            add_trial(root, world, strategy, seed, mesh_coverage=v, target_completeness=v - 0.1,
+                      surface_completeness=v - 0.2, **kw)
+    return report.load_trials(str(root))
+
+
+def by_text(claims, word):
+    return next(c for c in claims if word in c['claim'])
+
+
+# -- statistics ---------------------------------------------------------------------------------------
+
+def test_mean_ci_hand_values():
+    mean, half = report.mean_ci([1, 2, 3])
+    assert mean == pytest.approx(2.0) and half == pytest.approx(4.302653 / math.sqrt(3), abs=1e-4)
+    assert half == pytest.approx(2.4841, abs=1e-4)
+    assert report.mean_ci([1, 2, 3], level=0.90)[1] == pytest.approx(2.919986 / math.sqrt(3), abs=1e-4)
+    mean, half = report.mean_ci([4.0])
+    assert mean == 4.0 and math.isnan(half)
+    assert all(math.isnan(v) for v in report.mean_ci([]))
+
+
+def test_welch_larger_equal_and_constant_samples():
+    diff, p = report.welch([10, 11, 12, 13], [1, 2, 3, 4])
+    assert diff == pytest.approx(9.0) and p < 0.05
+    # one-sided: the reversed question is answered "no", equal samples give p = 0.5
+    assert report.welch([1, 2, 3, 4], [10, 11, 12, 13])[1] > 0.95
+    assert report.welch([1, 2, 3], [1, 2, 3]) == (0.0, pytest.approx(0.5))
+    # identical deterministic runs: 0/0 in the t statistic, the means decide exactly
+    assert report.welch([0.7] * 5, [0.6] * 5) == (pytest.approx(0.1), 0.0)
+    assert report.welch([0.6] * 5, [0.7] * 5)[1] == 1.0
+    assert report.welch([0.7] * 5, [0.7] * 5) == (0.0, 1.0)
+    assert math.isnan(report.welch([1.0], [0.0, 1.0])[1])
+
+
+def test_bootstrap_ci_is_reproducible_and_covers_the_difference():
+    a, b = [95, 96, 97], [84, 85, 86]
+    lo, hi = report.bootstrap_diff_ci(a, b)
+    assert lo < 11 < hi and 9.6 <= lo and hi <= 12.4          # resampled means stay within 95..97, 84..86
+    assert report.bootstrap_diff_ci(a, b) == (lo, hi)
+    assert report.bootstrap_diff_ci([0.7] * 4, [0.6] * 4) == pytest.approx((0.1, 0.1))
+
+
+# -- claims -------------------------------------------------------------------------------------------
+
+def test_claims_hold_when_the_data_say_so(tmp_path):
+    cells = {('single_target', 'frontier_random'): [0.95, 0.96, 0.97],
+             ('single_target', 'random_walk'): [0.84, 0.85, 0.86],
+             ('single_target', 'frontier'): [0.90, 0.91, 0.92],
+             ('single_target', 'predefined'): [0.99, 0.99, 0.99],
+             ('multiple_targets', 'frontier'): [0.80, 0.81, 0.82],
+             ('multiple_targets', 'random_walk'): [0.80, 0.81, 0.82],   # no advantage here
+             ('multiple_targets', 'frontier_random'): [0.85, 0.86, 0.87],
+             ('multiple_targets', 'predefined'): [0.90, 0.91, 0.92]}
+    result = report.claims(sweep(tmp_path, cells), report.load_paper())
+    assert len(result) == 3
+    first = by_text(result, 'frontier_random beats')
+    assert first['holds'] is True and first['p'] < 0.05
+    assert first['diff_pp'] == pytest.approx(11.0) and first['paper_diff_pp'] == 11.13
+    assert first['paper_in_ci'] is True
+    second = by_text(result, 'frontier beats')
+    assert second['holds'] is False and second['p'] == pytest.approx(0.5)
+    assert second['paper_in_ci'] is False                    # measured 0 pp, paper 3.77 pp
+    best = by_text(result, 'predefined')
+    assert best['holds'] is True and best['p'] < 0.05
+    assert best['diff_pp'] == pytest.approx(3.0)             # the smallest margin of the six
+    assert 'closest: frontier_random in single_target' in best['why']
+    assert best['paper_in_ci'] is None
+
+
+def test_claim_with_too_few_trials_is_not_testable(tmp_path):
+    cells = {('single_target', 'frontier_random'): [0.95, 0.96, 0.97],
+             ('single_target', 'random_walk'): [0.84, 0.85, 0.86],
+             ('multiple_targets', 'frontier'): [0.80],
+             ('multiple_targets', 'random_walk'): [0.80, 0.81]}
+    result = report.claims(sweep(tmp_path, cells), report.load_paper())
+    assert by_text(result, 'frontier_random beats')['holds'] is True
+    second = by_text(result, 'frontier beats')
+    assert second['holds'] is None and math.isnan(second['p'])
+    assert 'multiple_targets/frontier has 1 ok trial' in second['why']
+    assert 'random_walk' not in second['why']
+    best = by_text(result, 'predefined')
+    assert best['holds'] is None and 'single_target/predefined has 0 ok trials' in best['why']
+
+
+def test_failed_trials_do_not_make_a_claim_testable(tmp_path):
+    sweep(tmp_path, {('single_target', 'random_walk'): [0.84, 0.85]})
+    add_trial(tmp_path, 'single_target', 'frontier_random', 0, mesh_coverage=0.95)
+    add_trial(tmp_path, 'single_target', 'frontier_random', 1, status='failed', mesh_coverage=0.99)
+    first = by_text(report.claims(report.load_trials(str(tmp_path)), report.load_paper()), 'frontier_random')
+    assert first['holds'] is None and 'single_target/frontier_random has 1 ok trial, 1 failed' in first['why']
+
+
+# -- the written report -------------------------------------------------------------------------------
+
+def test_write_report_tables_and_figures(tmp_path):
+    sweep(tmp_path, {('single_target', 'frontier_random'): FR_SINGLE,
+                     ('single_target', 'random_walk'): [0.80, 0.82, 0.84]})
+    add_trial(tmp_path, 'single_target', 'frontier_random', 7, status='failed', curve=False,
+              mesh_coverage=0.10)
+    paths = report.write_report(str(tmp_path))
+    names = sorted(os.path.basename(p) for p in paths)
+    assert names == ['completeness_single_target.png', 'curves_single_target.png', 'table.csv', 'table.md']
+    assert all(os.path.isfile(p) for p in paths)
+    assert not [f for f in os.listdir(tmp_path) if f.startswith('.')]     # no temp files left
+    for png in ('curves_single_target.png', 'completeness_single_target.png'):
+        assert (tmp_path / png).read_bytes()[:8] == b'\x89PNG\r\n\x1a\n'
+
+    md = (tmp_path / 'table.md').read_text()
+    # the failed trial (10 %) is not in the mean: 92.0 ± 5.0 over the three ok seeds
+    assert '| frontier_random | 92.0 ± 5.0 (paper n/a) |' in md
+    assert '| random_walk | 82.0 ± 5.0 (paper n/a) |' in md
+    assert '| single_target | frontier_random | 3 | 1 |' in md
+    assert '## target_completeness [%]' in md and '82.0 ± 5.0' in md
+    assert '4 seeds (0, 1, 2, 7); sim duration: 570 s.' in md
+    assert 'differing durations' not in md
+    assert 'not testable' in md and '11.13' in md
+
+    rows = list(csv.DictReader(open(tmp_path / 'table.csv')))
+    cell = next(r for r in rows if (r['world'], r['strategy'], r['metric'])
+                == ('single_target', 'frontier_random', 'mesh_coverage'))
+    assert int(cell['n']) == 3 and float(cell['mean']) == pytest.approx(92.0)
+    assert float(cell['ci95']) == pytest.approx(4.302653 * 2 / math.sqrt(3), rel=1e-4)
+    assert cell['paper'] == ''
+    assert {r['metric'] for r in rows} >= {'mesh_coverage', 'target_completeness', 'surface_completeness'}
+
+
+def test_table_rows_count_failed_and_sum_collisions(tmp_path):
+    add_trial(tmp_path, 'single_target', 'frontier', 0, mesh_coverage=0.9, collisions=2)
+    add_trial(tmp_path, 'single_target', 'frontier', 1, mesh_coverage=0.8, collisions=3)
+    add_trial(tmp_path, 'single_target', 'frontier', 2, status='failed')
+    paper = {'table2': {'mesh_coverage': {'single_target': {'frontier': 87.5}}}}
+    [row] = report.table(report.load_trials(str(tmp_path)), paper)
+    assert (row['n_ok'], row['n_failed'], row['collisions_sum'], row['collisions_max']) == (2, 1, 5, 3)
+    assert row['mesh_coverage'].mean == pytest.approx(85.0) and row['mesh_coverage'].n == 2
+    assert row['paper']['mesh_coverage'] == 87.5 and row['paper']['target_completeness'] is None
+    assert row['rtf'].mean == pytest.approx(2.5)
+
+
+def test_differing_durations_are_reported(tmp_path):
+    add_trial(tmp_path, 'single_target', 'frontier', 0, mesh_coverage=0.9, duration=300.0)
+    add_trial(tmp_path, 'single_target', 'frontier', 1, mesh_coverage=0.8, duration=570.0)
+    report.write_report(str(tmp_path))
+    md = (tmp_path / 'table.md').read_text()
+    assert 'differing durations (300 s, 570 s)' in md
+
+
+def test_paper_file_has_null_cells_and_the_three_claims():
+    paper = report.load_paper()
+    cells = paper['table2']['mesh_coverage']
+    assert set(cells) == {'single_target', 'multiple_targets'}
+    assert all(v is None for w in cells.values() for v in w.values())
+    assert set(cells['single_target']) == {'predefined', 'random_walk', 'frontier', 'frontier_random'}
+    assert [c.get('difference_pp') for c in paper['claims']] == [11.13, 3.77, None]
+
+
+# -- errors and the command line ------------------------------------------------------------------------
+
+def test_malformed_summary_names_the_file(tmp_path):
+    folder = add_trial(tmp_path, 'single_target', 'frontier', 0, mesh_coverage=0.9)
+    (folder / 'summary.json').write_text('{"status": "ok", ')
+    with pytest.raises(ValueError, match='single_target/frontier/0/summary.json'):
+        report.load_trials(str(tmp_path))
+    with pytest.raises(SystemExit, match='summary.json'):
+        report.main([str(tmp_path)])
+
+
+def test_cli_empty_dir_exits_with_a_message(tmp_path):
+    with pytest.raises(SystemExit) as e:
+        report.main([str(tmp_path)])
+    assert 'no trials' in str(e.value) and str(tmp_path) in str(e.value)
+    with pytest.raises(SystemExit, match='not a directory'):
+        report.main([str(tmp_path / 'missing')])
+
+
+def test_cli_prints_the_written_paths(tmp_path, capsys):
+    sweep(tmp_path, {('single_target', 'frontier'): [0.9, 0.8]})
+    paper = tmp_path / 'paper.yaml'
+    paper.write_text('table2: {mesh_coverage: {single_target: {frontier: 80.0}}}\nclaims: []\n')
+    report.main([str(tmp_path), '--paper', str(paper)])
+    printed = capsys.readouterr().out.split()
+    assert sorted(os.path.basename(p) for p in printed) == [
+        'completeness_single_target.png', 'curves_single_target.png', 'table.csv', 'table.md']
+    assert '85.0 ± 63.5 (paper 80.0)' in (tmp_path / 'table.md').read_text()
