@@ -38,10 +38,14 @@ $(VENV)/.requirements: $(TOP)/requirements.txt
 
 venv: apt $(VENV)/.requirements
 
-# catkin workspace in an ignored folder; its src/ links to this checkout.
+# catkin workspace in an ignored folder. Its package folder holds a link to each top-level entry of
+# this checkout (not one link to the checkout itself: rosrun searches the package folder following
+# links, and would find the workspace's own copies of every script inside it).
 build: venv
-	@mkdir -p $(WS)/src
-	@[ -L $(WS)/src/uav_explorer ] || ln -sfn $(TOP) $(WS)/src/uav_explorer
+	@[ ! -L $(WS)/src/uav_explorer ] || rm $(WS)/src/uav_explorer
+	@mkdir -p $(WS)/src/uav_explorer
+	@for f in $(TOP)/*; do case $${f##*/} in results) ;; *) ln -sfn $$f $(WS)/src/uav_explorer/;; esac; done
+	@find $(WS)/src/uav_explorer -maxdepth 1 -xtype l -delete
 	@cd $(WS) && catkin_make -DPYTHON_EXECUTABLE=$(VENV)/bin/python -DCATKIN_ENABLE_TESTING=ON \
 	    -DCMAKE_BUILD_TYPE=Release > $(WS)/build.log 2>&1 \
 	  || { tail -40 $(WS)/build.log; echo "setup: catkin_make failed (full log: .ws/build.log)"; exit 1; }

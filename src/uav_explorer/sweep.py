@@ -130,7 +130,7 @@ def fmt_time(seconds):
 class Progress:
     """One status line: redrawn in place on a terminal, a line per event otherwise."""
 
-    def __init__(self, total, stream=sys.stdout):
+    def __init__(self, total, stream):
         self.total, self.stream = total, stream
         self.tty = stream.isatty()
         self.t0 = time.monotonic()
@@ -233,8 +233,9 @@ class Trial:
                 continue
 
 
-def run(a, stream=sys.stdout):
+def run(a, stream=None):
     """Runs the sweep; returns the process exit code (0: every trial ok)."""
+    stream = stream or sys.stdout
     check_args(a)
     lock = open(os.path.join(a.out, '.sweep.lock'), 'w')
     try:
@@ -307,8 +308,12 @@ def run(a, stream=sys.stdout):
         return 130
     if not a.no_report:
         from uav_explorer import report
-        for path in report.write_report(a.out):
-            stream.write('sweep: wrote %s\n' % path)
+        try:
+            for path in report.write_report(a.out):
+                stream.write('sweep: wrote %s\n' % path)
+        except ValueError as e:
+            stream.write('sweep: no report: %s\n' % e)
+            return 1
     return 1 if failures else 0
 
 

@@ -1,0 +1,195 @@
+"""The sweep runner without ROS: a stand-in `roslaunch` on PATH writes the trial's summary (or fails,
+or hangs) as each test asks, so refusals, resumption, retries and Ctrl-C are checked in seconds."""
+import json
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+
+import pytest
+
+from uav_explorer import sweep
+
+FAKE = textwrap.dedent('''\
+    #!%s
+    """Stand-in roslaunch: behaves as FAKE_MODE says for the trial in out:=..."""
+    import json, os, sys, time
+    args = dict(a.split(':=', 1) for a in sys.argv[1:] if ':=' in a)
+    out = args['out']
+    log = os.environ['FAKE_LOG']
+    with open(log, 'a') as f:
+        f.write('%%s/%%s/%%s %%d %%s\\n' %% (args['world'], args['strategy'], args['seed'], os.getpid(),
+                                        os.environ['ROS_MASTER_URI']))
+    mode = os.environ.get('FAKE_MODE', 'ok')
+    name = '%%s/%%s/%%s' %% (args['world'], args['strategy'], args['seed'])
+    attempts = open(log).read().count(name + ' ')
+    if mode == 'hang':
+        time.sleep(600)
+    if mode == 'fail_first' and attempts == 1 and args['seed'] == '0':
+        sys.exit(1)
+    if mode == 'fail_always' and args['seed'] == '0':
+        sys.exit(1)
+    os.makedirs(out, exist_ok=True)
+    s = {'status': 'ok', 'reason': '', 'world': args['world'], 'strategy': args['strategy'],
+         'seed': int(args['seed']), 'duration': float(args['duration']), 'mesh_coverage': 0.5,
+         'target_completeness': 0.5, 'surface_completeness': 0.5, 'collisions': 0, 'rtf': 2.0}
+    with open(os.path.join(out, 'summary.json'), 'w') as f:
+        json.dump(s, f)
+''') % sys.executable
+
+
+@pytest.fixture
+def fake(tmp_path, monkeypatch):
+    bin_dir = tmp_path / 'bin'
+    bin_dir.mkdir()
+    exe = bin_dir / 'roslaunch'
+    exe.write_text(FAKE)
+    exe.chmod(0o755)
+    monkeypatch.setenv('PATH', '%s:%s' % (bin_dir, os.environ['PATH']))
+    monkeypatch.setenv('FAKE_LOG', str(tmp_path / 'calls.log'))
+    return tmp_path
+
+
+def args(out, *extra):
+    a = sweep.parser().parse_args(['--worlds', 'single_target', '--strategies', 'random_walk', 'frontier',
+                                   '--seeds', '2', '--duration', '5', '--jobs', '2', '--out', str(out),
+                                   '--no-report'] + list(extra))
+    a.timeout = a.timeout or 60.0
+    return a
+
+
+def calls(fake):
+    path = fake / 'calls.log'
+    return path.read_text().splitlines() if path.exists() else []
+
+
+def test_plan_is_seed_major_so_a_partial_sweep_covers_every_cell():
+    trials = sweep.plan(['a', 'b'], ['x', 'y'], 2)
+    assert trials[:4] == [('a', 'x', 0), ('a', 'y', 0), ('b', 'x', 0), ('b', 'y', 0)]
+    assert len(trials) == 8
+
+
+@pytest.mark.parametrize('bad, expect', [
+    (['--worlds', 'duck_pond'], 'single_target'),
+    (['--strategies', 'zigzag'], 'frontier_random'),
+    (['--seeds', '0'], 'seeds'),
+    (['--seeds', '-3'], 'seeds'),
+    (['--jobs', '0'], 'jobs'),
+    (['--duration', '0'], 'duration'),
+])
+def test_bad_settings_are_refused_before_anything_runs(fake, bad, expect):
+    a = sweep.parser().parse_args(['--out', str(fake / 'out')] + bad)
+    a.timeout = 10.0
+    with pytest.raises(sweep.SweepError, match=expect):
+        sweep.run(a)
+    assert calls(fake) == []
+
+
+def test_unwritable_out_is_refused(fake):
+    blocker = fake / 'file'
+    blocker.write_text('not a directory')
+    with pytest.raises(sweep.SweepError, match='not a writable directory'):
+        sweep.run(args(blocker / 'out'))
+    assert calls(fake) == []
+
+
+def test_out_holding_trials_of_another_duration_is_refused(fake):
+    out = fake / 'out'
+    assert sweep.run(args(out)) == 0
+    a = args(out)
+    a.duration = 7.0
+    with pytest.raises(sweep.SweepError, match='other settings'):
+        sweep.run(a)
+    (out / 'sweep.json').unlink()  # even without the sweep's record, the trials say it
+    with pytest.raises(sweep.SweepError, match='duration'):
+        sweep.run(a)
+
+
+def test_each_trial_has_its_own_master_and_a_rerun_runs_nothing(fake, capsys):
+    out = fake / 'out'
+    assert sweep.run(args(out)) == 0
+    first = calls(fake)
+    assert len(first) == 4
+    assert len({line.split()[2] for line in first}) == 4  # four masters
+    for w, s, seed in sweep.plan(['single_target'], ['random_walk', 'frontier'], 2):
+        assert json.load(open(out / w / s / str(seed) / 'summary.json'))['status'] == 'ok'
+    assert sweep.run(args(out)) == 0
+    assert calls(fake) == first  # nothing ran again
+    assert '4 already complete, 0 to run' in capsys.readouterr().out
+    # more seeds later: only the new ones run
+    a = args(out)
+    a.seeds = 3
+    assert sweep.run(a) == 0
+    assert len(calls(fake)) == 6
+
+
+def test_a_failed_trial_is_retried_once(fake, monkeypatch):
+    monkeypatch.setenv('FAKE_MODE', 'fail_first')
+    out = fake / 'out'
+    assert sweep.run(args(out)) == 0
+    seed0 = [c for c in calls(fake) if c.startswith('single_target/random_walk/0 ')]
+    assert len(seed0) == 2
+    assert json.load(open(out / 'single_target' / 'random_walk' / '0' / 'summary.json'))['status'] == 'ok'
+
+
+def test_a_trial_failing_twice_is_reported_not_dropped(fake, monkeypatch, capsys):
+    monkeypatch.setenv('FAKE_MODE', 'fail_always')
+    out = fake / 'out'
+    assert sweep.run(args(out)) == 1
+    text = capsys.readouterr().out
+    assert 'FAILED single_target/random_walk/0' in text and 'FAILED single_target/frontier/0' in text
+    s = json.load(open(out / 'single_target' / 'random_walk' / '0' / 'summary.json'))
+    assert s['status'] == 'failed' and 'no summary.json' in s['reason'] and s['attempts'] == 2
+    # the next run tries the failed trials again, and only those
+    monkeypatch.setenv('FAKE_MODE', 'ok')
+    before = len(calls(fake))
+    assert sweep.run(args(out)) == 0
+    assert len(calls(fake)) == before + 2
+
+
+def test_a_hanging_trial_times_out_and_is_killed(fake, monkeypatch):
+    monkeypatch.setenv('FAKE_MODE', 'hang')
+    a = args(fake / 'out', '--retries', '0')
+    a.timeout = 1.0
+    a.seeds = 1
+    t0 = time.monotonic()
+    assert sweep.run(a) == 1
+    assert time.monotonic() - t0 < 30
+    for line in calls(fake):
+        pid = int(line.split()[1])
+        assert not os.path.exists('/proc/%d' % pid) or open('/proc/%d/stat' % pid).read().split()[2] == 'Z'
+    s = json.load(open(fake / 'out' / 'single_target' / 'frontier' / '0' / 'summary.json'))
+    assert s['status'] == 'failed' and '--timeout' in s['reason']
+
+
+def test_ctrl_c_stops_only_its_own_trials_and_the_sweep_resumes(fake):
+    out = fake / 'out'
+    bystander = subprocess.Popen([sys.executable, '-c', 'import time; time.sleep(60)'])
+    env = dict(os.environ, FAKE_MODE='hang')
+    cmd = [sys.executable, '-m', 'uav_explorer.sweep', '--worlds', 'single_target', '--strategies',
+           'random_walk', 'frontier', '--seeds', '1', '--duration', '5', '--jobs', '2', '--out', str(out),
+           '--no-report']
+    proc = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        deadline = time.monotonic() + 30
+        while len(calls(fake)) < 2 and time.monotonic() < deadline:
+            time.sleep(0.1)
+        assert len(calls(fake)) == 2
+        proc.send_signal(signal.SIGINT)
+        text, _ = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 130, text
+    assert 'run the same command again' in text
+    for line in calls(fake):
+        pid = int(line.split()[1])
+        assert not os.path.exists('/proc/%d' % pid)
+    assert bystander.poll() is None  # a process it did not start lives on
+    bystander.kill()
+    # resumes: the interrupted trials run again
+    env['FAKE_MODE'] = 'ok'
+    assert subprocess.run(cmd, env=env, stdout=subprocess.DEVNULL).returncode == 0
+    assert len(calls(fake)) == 4
