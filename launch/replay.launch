@@ -1,0 +1,18 @@
+<!-- Watch a recorded trial again (a run.bag of experiment.launch record:=true) in rviz: the map,
+     scans, plan, frontiers and the quadrotor's trail, on the bag's clock. No uav_explorer node runs.
+     roslaunch uav_explorer replay.launch bag:=results/trial/run.bag rate:=2 -->
+<launch>
+  <arg name="bag" doc="the run.bag to play (a relative path means relative to where roslaunch was typed)"/>
+  <arg name="rate" default="1" doc="playback speed, a multiple of the recorded sim time"/>
+  <arg name="start" default="0" doc="[s] into the bag to start at"/>
+  <arg name="delay" default="3" doc="[s] of wall time between advertising and playing, for rviz to subscribe"/>
+  <arg name="rviz" default="true"/>
+  <!-- nodes run in ROS_HOME: a relative `bag` means relative to where roslaunch was typed -->
+  <arg name="bag_path" value="$(eval arg('bag') if arg('bag').startswith('/') else env('PWD') + '/' + arg('bag'))"/>
+
+  <param name="/use_sim_time" value="true"/>
+
+  <node pkg="rosbag" type="play" name="play" output="log"
+        args="--clock -r $(arg rate) -s $(arg start) -d $(arg delay) $(arg bag_path)"/>
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find uav_explorer)/rviz/replay.rviz"/>
+</launch>
