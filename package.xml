@@ -34,6 +34,9 @@
 
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
+  <!-- the replay test screenshots rviz under a virtual display -->
+  <test_depend>xvfb</test_depend>
+  <test_depend>imagemagick</test_depend>
 
   <export>
     <architecture_independent/>

@@ -18,14 +18,18 @@ import subprocess  # noqa: E402
 NODES = ('octomap_server', 'occupancy_grid')
 
 
-def rss_mib(pattern):
-    """Resident memory [MiB] of the process whose command line contains pattern (0 if none)."""
+def rss_mib(pattern, master):
+    """Resident memory [MiB] of the process on ROS master `master` whose command line contains
+    pattern (0 if none)."""
     for pid in os.listdir('/proc'):
         if not pid.isdigit():
             continue
         try:
             with open('/proc/%s/cmdline' % pid, 'rb') as f:
                 if pattern.encode() not in f.read():
+                    continue
+            with open('/proc/%s/environ' % pid, 'rb') as f:
+                if ('ROS_MASTER_URI=' + master).encode() + b'\0' not in f.read():
                     continue
             with open('/proc/%s/status' % pid) as f:
                 for line in f:
@@ -47,7 +51,7 @@ def main(duration=570.0):
     def sample():
         while not done.wait(1.0):
             for n in NODES:
-                peak[n] = max(peak[n], rss_mib('scripts/' + n))
+                peak[n] = max(peak[n], rss_mib('uav_explorer/' + n, env['ROS_MASTER_URI']))
     threading.Thread(target=sample, daemon=True).start()
     t0 = time.monotonic()
     subprocess.run(['roslaunch', '-p', str(port), 'uav_explorer', 'experiment.launch', 'out:=' + out,
