@@ -523,6 +523,50 @@ def plot_world(trials, world, out_dir, strategies):
     return paths
 
 
+#: sim times [s] of the over-time table (the last column is each trial's end).
+TIMES = (60.0, 120.0, 300.0)
+
+
+def over_time(trials, metric, times=TIMES):
+    """Mean and 95 % CI of a metric at given sim times, per world x strategy, from coverage.csv.
+
+    Returns:
+        list of dict: ``world``, ``strategy``, ``n``, ``cells`` ([(time, mean, half_width or None)]
+        in percent, only times every curve reaches).
+    """
+    out = []
+    worlds, strategies = _layout(trials)
+    for w in worlds:
+        for s in strategies:
+            curves = [c for c in (load_curve(t['dir'], (metric,)) for t in _ok(trials, w, s)) if c is not None]
+            if not curves:
+                continue
+            end = min(t[-1] for t, _ in curves)
+            grid = np.array([x for x in times if x < end] + [end])
+            mean, half = _band(curves, grid, metric)
+            halves = [None] * len(grid) if half is None else half
+            out.append({'world': w, 'strategy': s, 'n': len(curves), 'cells': list(zip(grid, mean, halves))})
+    return out
+
+
+def over_time_markdown(trials, metrics=('mesh_coverage', 'target_completeness'), times=TIMES):
+    """The markdown section of :func:`over_time` for the given metrics."""
+    lines = ['', '## Over time', '', 'Mean ± 95 % CI half-width [%] at the given sim time (the last column: '
+             'the end of the trials), from coverage.csv. Fig. 6 is `curves_<world>.png`.']
+    for metric in metrics:
+        rows = over_time(trials, metric, times)
+        if not rows:
+            continue
+        lines += ['', '### %s [%%]' % metric, '']
+        heads = ['%g s' % g for g, _, _ in max((r['cells'] for r in rows), key=len)]
+        lines += ['| world | strategy | n | %s |' % ' | '.join(heads), '|---|---|---|%s' % ('---|' * len(heads))]
+        for r in rows:
+            cells = ['%.1f ± %s' % (m, 'n/a' if h is None else '%.1f' % h) for _, m, h in r['cells']]
+            cells += [''] * (len(heads) - len(cells))
+            lines.append('| %s | %s | %d | %s |' % (r['world'], r['strategy'], r['n'], ' | '.join(cells)))
+    return lines
+
+
 def write_report(out_dir, paper_path=None):
     """Writes table.md, table.csv and the figures of a sweep directory, each atomically.
 
@@ -544,7 +588,8 @@ def write_report(out_dir, paper_path=None):
     paper = load_paper(paper_path)
     rows = table(trials, paper)
     paths = []
-    for name, text in (('table.md', markdown(out_dir, trials, rows, claims(trials, paper))),
+    md = markdown(out_dir, trials, rows, claims(trials, paper)) + '\n'.join(over_time_markdown(trials)) + '\n'
+    for name, text in (('table.md', md),
                        ('table.csv', csv_text(rows))):
         paths.append(os.path.join(out_dir, name))
         write_atomic(paths[-1], text)

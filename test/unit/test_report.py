@@ -218,3 +218,18 @@ def test_cli_prints_the_written_paths(tmp_path, capsys):
     assert sorted(os.path.basename(p) for p in printed) == [
         'completeness_single_target.png', 'curves_single_target.png', 'table.csv', 'table.md']
     assert '85.0 ± 63.5 (paper 80.0)' in (tmp_path / 'table.md').read_text()
+
+
+def test_over_time_gives_the_mean_curve_at_each_time_and_at_the_end(tmp_path):
+    # curves ramp linearly to mesh_coverage at t = 10 s: at 5 s they are at half of it
+    trials = sweep(tmp_path, {('single_target', 'frontier'): [0.8, 0.6]})
+    rows = report.over_time(trials, 'mesh_coverage', times=(5.0, 20.0))
+    (row,) = rows
+    assert (row['world'], row['strategy'], row['n']) == ('single_target', 'frontier', 2)
+    (t5, m5, h5), (t_end, m_end, h_end) = row['cells']  # 20 s is past the end: only 5 s and the end
+    assert (t5, t_end) == (5.0, 10.0)
+    assert m5 == pytest.approx(35.0) and m_end == pytest.approx(70.0)
+    # two values 80, 60 -> sd 14.14, half-width t(0.975, 1) * 14.14 / sqrt(2) = 12.706 * 10
+    assert h_end == pytest.approx(127.06, rel=1e-3)
+    text = '\n'.join(report.over_time_markdown(trials, metrics=('mesh_coverage',), times=(5.0,)))
+    assert '| single_target | frontier | 2 | 35.0 ± 63.5 | 70.0 ± 127.1 |' in text
