@@ -8,6 +8,7 @@ trial per DIR/<world>/<strategy>/<seed>/ with ``summary.json`` and ``coverage.cs
     DIR/table.csv                    world,strategy,metric,n,mean,ci95,paper - one row per cell and metric
     DIR/curves_<world>.png           mesh coverage vs sim time (the paper's Fig. 6), mean and 95 % CI band
     DIR/completeness_<world>.png     target and surface completeness vs sim time, the same way
+                                     (both drawn by :mod:`uav_explorer.curves`)
 
 Conventions:
 
@@ -29,19 +30,16 @@ import json
 import logging
 import math
 import os
-import tempfile
 import warnings
 from collections import namedtuple
 
-import matplotlib
-matplotlib.use('Agg')  # sweeps run headless; must precede the pyplot import
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import yaml  # noqa: E402
-from scipy import stats  # noqa: E402
+import numpy as np
+import yaml
+from scipy import stats
 
-from uav_explorer.nbv import STRATEGIES  # noqa: E402
-from uav_explorer.trial import write_atomic  # noqa: E402
+from uav_explorer import curves
+from uav_explorer.nbv import STRATEGIES
+from uav_explorer.trial import write_atomic
 
 LOG = logging.getLogger(__name__)
 
@@ -60,9 +58,6 @@ CSV_METRICS = TABLE_METRICS + ('cell_coverage', 'surface_accuracy', 'collisions'
                                'replans', 'rtf')
 #: The keys a paper claim of each kind needs (config/paper_table2.yaml).
 CLAIM_KEYS = {'beats': ('world', 'a', 'b'), 'best': ('worlds', 'a', 'against')}
-#: Sim-time step of the common grid the curves are interpolated onto [s].
-CURVE_STEP = 1.0
-
 #: A cell's statistic: n values, their mean and the 95 % CI half-width (both in report units).
 Stat = namedtuple('Stat', 'n mean ci95')
 
@@ -422,105 +417,9 @@ def csv_text(rows):
     return out.getvalue()
 
 
-def load_curve(trial_dir, metrics=TABLE_METRICS):
-    """A trial's coverage.csv as arrays; empty values count as 0.
-
-    Returns:
-        tuple or None: (t (T,) sim time [s], {metric: (T,) percent}), sorted by t; None (with a
-        warning) when the file is missing, empty or lacks a column.
-    """
-    path = os.path.join(trial_dir, 'coverage.csv')
-    try:
-        with open(path, newline='') as f:
-            rows = list(csv.DictReader(f))
-        cols = {k: np.array([float(r[k] or 0) for r in rows]) for k in ('t',) + tuple(metrics)}
-    except (OSError, KeyError, ValueError, TypeError) as e:
-        LOG.warning('%s: no usable curve (%s: %s)', path, type(e).__name__, e)
-        return None
-    if not rows:
-        LOG.warning('%s: no rows', path)
-        return None
-    order = np.argsort(cols['t'], kind='stable')
-    return cols.pop('t')[order], {k: 100.0 * v[order] for k, v in cols.items()}
-
-
-def _band(curves, grid, metric):
-    """Mean and 95 % CI half-width (None for one curve) over curves interpolated onto grid."""
-    y = np.array([np.interp(grid, t, c[metric]) for t, c in curves])
-    if len(y) < 2:
-        return y[0], None
-    return y.mean(axis=0), stats.t.ppf(0.975, len(y) - 1) * y.std(axis=0, ddof=1) / math.sqrt(len(y))
-
-
-def _write_bytes_atomic(path, data):
-    """Writes data (bytes) to path through a temporary file in the same folder and a rename."""
-    folder = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(prefix='.' + os.path.basename(path) + '.', dir=folder)
-    try:
-        with os.fdopen(fd, 'wb') as f:
-            f.write(data)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-
-
-def plot_world(trials, world, out_dir, strategies):
-    """Writes curves_<world>.png and completeness_<world>.png (mean line, 95 % CI band over seeds).
-
-    Every ok trial's coverage.csv is interpolated onto a grid every :data:`CURVE_STEP` s up to the end
-    of the world's shortest trial, so every mean is over the same seeds at every time.
-
-    Args:
-        trials (list of dict): from :func:`load_trials`.
-        world (str): the world to plot.
-        out_dir (str): where the figures go.
-        strategies (list of str): the order of strategies, which fixes their colours across figures.
-
-    Returns:
-        list of str: the paths written; empty when no ok trial of the world has a usable curve.
-    """
-    curves = {s: [c for c in (load_curve(t['dir']) for t in _ok(trials, world, s)) if c is not None]
-              for s in strategies}
-    curves = {s: c for s, c in curves.items() if c}
-    if not curves:
-        LOG.warning('%s: no ok trial with a coverage.csv, no figures', world)
-        return []
-    end = min(t[-1] for cs in curves.values() for t, _ in cs)
-    grid = np.arange(0.0, end + 1e-9, CURVE_STEP)
-    counts = sorted({len(c) for c in curves.values()})
-    seeds = '%d seed%s' % (counts[0], '' if counts == [1] else 's') if len(counts) == 1 \
-        else '%d–%d seeds' % (counts[0], counts[-1])
-    paths = []
-    for name, metrics in (('curves', ('mesh_coverage',)),
-                          ('completeness', ('target_completeness', 'surface_completeness'))):
-        fig, axes = plt.subplots(1, len(metrics), figsize=(6.5 * len(metrics), 4.5), squeeze=False)
-        try:
-            for ax, metric in zip(axes[0], metrics):
-                for s, cs in curves.items():
-                    colour = 'C%d' % (strategies.index(s) % 10)
-                    mean, half = _band(cs, grid, metric)
-                    ax.plot(grid, mean, color=colour, label='%s (n=%d)' % (s, len(cs)))
-                    if half is not None:   # a fraction's band ends at 0 and 100 %
-                        ax.fill_between(grid, np.clip(mean - half, 0, 100), np.clip(mean + half, 0, 100),
-                                        color=colour, alpha=0.2, linewidth=0)
-                ax.set_xlabel('sim time [s]')
-                ax.set_ylabel('%s [%%]' % metric.replace('_', ' '))
-                ax.set_xlim(0.0, max(grid[-1], CURVE_STEP))
-                ax.grid(alpha=0.3)
-                ax.legend(loc='lower right')
-            what = 'mesh coverage' if name == 'curves' else 'target and surface completeness'
-            fig.suptitle('%s: %s vs sim time, mean and 95 %% CI over %s' % (world, what, seeds))
-            fig.tight_layout()
-            buf = io.BytesIO()
-            fig.savefig(buf, format='png', dpi=110)
-        finally:
-            plt.close(fig)
-        path = os.path.join(out_dir, '%s_%s.png' % (name, world))
-        _write_bytes_atomic(path, buf.getvalue())
-        paths.append(path)
-    return paths
+def _curves(trials, world, strategy, metrics=TABLE_METRICS):
+    """The usable coverage curves of a cell's ok trials."""
+    return [c for c in (curves.load_curve(t['dir'], metrics) for t in _ok(trials, world, strategy)) if c is not None]
 
 
 #: sim times [s] of the over-time table (the last column is each trial's end).
@@ -538,14 +437,9 @@ def over_time(trials, metric, times=TIMES):
     worlds, strategies = _layout(trials)
     for w in worlds:
         for s in strategies:
-            curves = [c for c in (load_curve(t['dir'], (metric,)) for t in _ok(trials, w, s)) if c is not None]
-            if not curves:
-                continue
-            end = min(t[-1] for t, _ in curves)
-            grid = np.array([x for x in times if x < end] + [end])
-            mean, half = _band(curves, grid, metric)
-            halves = [None] * len(grid) if half is None else half
-            out.append({'world': w, 'strategy': s, 'n': len(curves), 'cells': list(zip(grid, mean, halves))})
+            cs = _curves(trials, w, s, (metric,))
+            if cs:
+                out.append({'world': w, 'strategy': s, 'n': len(cs), 'cells': curves.at_times(cs, metric, times)})
     return out
 
 
@@ -565,6 +459,7 @@ def over_time_markdown(trials, metrics=('mesh_coverage', 'target_completeness'),
             cells += [''] * (len(heads) - len(cells))
             lines.append('| %s | %s | %d | %s |' % (r['world'], r['strategy'], r['n'], ' | '.join(cells)))
     return lines
+
 
 
 def write_report(out_dir, paper_path=None):
@@ -595,7 +490,7 @@ def write_report(out_dir, paper_path=None):
         write_atomic(paths[-1], text)
     worlds, strategies = _layout(trials, paper)
     for world in worlds:
-        paths += plot_world(trials, world, out_dir, strategies)
+        paths += curves.plot_world({s: _curves(trials, world, s) for s in strategies}, world, out_dir, strategies)
     return paths
 
 

@@ -21,6 +21,7 @@ def write_atomic(path, text):
     folder = os.path.dirname(os.path.abspath(path))
     fd, tmp = tempfile.mkstemp(prefix='.' + os.path.basename(path) + '.', dir=folder)
     try:
+        os.chmod(tmp, 0o644)  # mkstemp's 0600 would hide results from the rest of a team
         with os.fdopen(fd, 'w') as f:
             f.write(text)
             f.flush()
