@@ -136,15 +136,17 @@ class ReplayCheck(unittest.TestCase):
         max_control = float(rospy.get_param('~max_control_fraction', 0.0005))
         min_hues = int(rospy.get_param('~min_hues', 4))
 
-        # 1. a short trial with run.bag
+        # 1. a short trial with run.bag, or a bag given (to screenshot a recorded trial of one's own)
         out = os.path.join(self.root, 'trial')
-        port = free_port()
-        trial = self.start('trial', ['roslaunch', '-p', str(port), 'uav_explorer', 'experiment.launch',
-                                     'out:=' + out, 'duration:=%g' % duration, 'record:=true'],
-                           master_env(os.environ, port))
-        self.assertIsNotNone(trial.wait(20 * duration + 120), 'the trial did not end: ' + trial.tail())
-        bag_path = os.path.join(out, 'run.bag')
-        self.assertTrue(os.path.isfile(bag_path), trial.tail())
+        bag_path = rospy.get_param('~bag', '')
+        if not bag_path:
+            port = free_port()
+            trial = self.start('trial', ['roslaunch', '-p', str(port), 'uav_explorer', 'experiment.launch',
+                                         'out:=' + out, 'duration:=%g' % duration, 'record:=true'],
+                               master_env(os.environ, port))
+            self.assertIsNotNone(trial.wait(20 * duration + 120), 'the trial did not end: ' + trial.tail())
+            bag_path = os.path.join(out, 'run.bag')
+            self.assertTrue(os.path.isfile(bag_path), trial.tail())
         with rosbag.Bag(bag_path) as bag:
             topics = bag.get_type_and_topic_info().topics
             length = bag.get_end_time() - bag.get_start_time()
