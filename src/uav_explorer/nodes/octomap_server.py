@@ -223,6 +223,7 @@ class OctomapServer:
             copy = scoring.read_tree(full)
             if not copy.writeBinary(tmp.encode()):
                 raise OSError('the OctoMap library could not write the file')
+            os.chmod(tmp, 0o644)  # mkstemp made it 0600
             os.replace(tmp, path)
         except (OSError, ValueError) as e:
             return SaveMapResponse(False, 'cannot save %s: %s' % (path, e))
