@@ -132,6 +132,7 @@ class ReplayCheck(unittest.TestCase):
     def test_a_recorded_trial_replays_as_the_coloured_map(self):
         duration = float(rospy.get_param('~duration', 25.0))
         rate = float(rospy.get_param('~rate', 2.0))
+        start = float(rospy.get_param('~start', 0.0))
         min_fraction = float(rospy.get_param('~min_fraction', 0.005))
         max_control = float(rospy.get_param('~max_control_fraction', 0.0005))
         min_hues = int(rospy.get_param('~min_hues', 4))
@@ -175,10 +176,11 @@ class ReplayCheck(unittest.TestCase):
         delay = 2.0 * startup + 2.0
         port = free_port()
         replay = self.start('replay', ['roslaunch', '-p', str(port), 'uav_explorer', 'replay.launch',
-                                       'bag:=' + bag_path, 'rate:=%g' % rate, 'delay:=%.1f' % delay],
+                                       'bag:=' + bag_path, 'rate:=%g' % rate, 'delay:=%.1f' % delay,
+                                       'start:=%g' % start],
                             master_env(gui_env, port))
         done = poll(lambda: PLAY_DONE.search(replay.text()) or replay.proc.poll() is not None,
-                    delay + 10.0 * length / rate + 120.0, period=1.0)
+                    delay + 10.0 * max(0.0, length - start) / rate + 120.0, period=1.0)
         self.assertTrue(hasattr(done, 'group') and done.group(1) == 'finished cleanly',
                         'rosbag play did not get through the bag: ' + replay.tail())
 
