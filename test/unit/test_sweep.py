@@ -193,3 +193,14 @@ def test_ctrl_c_stops_only_its_own_trials_and_the_sweep_resumes(fake):
     env['FAKE_MODE'] = 'ok'
     assert subprocess.run(cmd, env=env, stdout=subprocess.DEVNULL).returncode == 0
     assert len(calls(fake)) == 4
+
+
+def test_progress_line_counts_and_eta():
+    import io
+    p = sweep.Progress(10, io.StringIO())
+    line = p.line(done=3, failed=1, running=2, walls=[100.0, 200.0], jobs=2)
+    # 4 of 10 ended; 6 left at a mean 150 s per trial, 2 at a time: 450 s
+    assert '4/10 trials, 1 failed, 2 running' in line and 'ETA 7m30s' in line
+    assert line.startswith('[' + '#' * 12 + '.' * 18 + ']')
+    assert 'ETA ?' in p.line(0, 0, 2, [], 2)
+    assert sweep.fmt_time(3 * 3600 + 125) == '3h02m'
