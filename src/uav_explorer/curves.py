@@ -5,13 +5,14 @@ import io
 import logging
 import math
 import os
-import tempfile
 
 import matplotlib
 matplotlib.use('Agg')  # sweeps run headless; must precede the pyplot import
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from scipy import stats  # noqa: E402
+
+from uav_explorer.trial import write_atomic  # noqa: E402
 
 LOG = logging.getLogger(__name__)
 
@@ -49,21 +50,6 @@ def band(curves, grid, metric):
     if len(y) < 2:
         return y[0], None
     return y.mean(axis=0), stats.t.ppf(0.975, len(y) - 1) * y.std(axis=0, ddof=1) / math.sqrt(len(y))
-
-
-def write_bytes_atomic(path, data):
-    """Writes data (bytes) to path through a temporary file in the same folder and a rename."""
-    folder = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(prefix='.' + os.path.basename(path) + '.', dir=folder)
-    try:
-        os.chmod(tmp, 0o644)  # mkstemp's 0600 would hide results from the rest of a team
-        with os.fdopen(fd, 'wb') as f:
-            f.write(data)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
 
 
 def plot_world(curves, world, out_dir, strategies):
@@ -116,7 +102,7 @@ def plot_world(curves, world, out_dir, strategies):
         finally:
             plt.close(fig)
         path = os.path.join(out_dir, '%s_%s.png' % (name, world))
-        write_bytes_atomic(path, buf.getvalue())
+        write_atomic(path, buf.getvalue())
         paths.append(path)
     return paths
 

@@ -17,12 +17,12 @@ class TrialExists(RuntimeError):
 
 
 def write_atomic(path, text):
-    """Writes text to path through a temporary file in the same folder and a rename."""
+    """Writes text (str, or bytes) to path through a temporary file in the same folder and a rename."""
     folder = os.path.dirname(os.path.abspath(path))
     fd, tmp = tempfile.mkstemp(prefix='.' + os.path.basename(path) + '.', dir=folder)
     try:
         os.chmod(tmp, 0o644)  # mkstemp's 0600 would hide results from the rest of a team
-        with os.fdopen(fd, 'w') as f:
+        with os.fdopen(fd, 'wb' if isinstance(text, bytes) else 'w') as f:
             f.write(text)
             f.flush()
             os.fsync(f.fileno())
