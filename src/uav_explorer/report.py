@@ -426,7 +426,7 @@ def _curves(trials, world, strategy, metrics=TABLE_METRICS):
 TIMES = (60.0, 120.0, 300.0)
 
 
-def over_time(trials, metric, times=TIMES):
+def over_time(trials, metric, times=TIMES, paper=None):
     """Mean and 95 % CI of a metric at given sim times, per world x strategy, from coverage.csv.
 
     Returns:
@@ -434,7 +434,7 @@ def over_time(trials, metric, times=TIMES):
         in percent, only times every curve reaches).
     """
     out = []
-    worlds, strategies = _layout(trials)
+    worlds, strategies = _layout(trials, paper)  # the paper's world order, as the other tables
     for w in worlds:
         for s in strategies:
             cs = _curves(trials, w, s, (metric,))
@@ -443,12 +443,12 @@ def over_time(trials, metric, times=TIMES):
     return out
 
 
-def over_time_markdown(trials, metrics=('mesh_coverage', 'target_completeness'), times=TIMES):
+def over_time_markdown(trials, metrics=('mesh_coverage', 'target_completeness'), times=TIMES, paper=None):
     """The markdown section of :func:`over_time` for the given metrics."""
     lines = ['', '## Over time', '', 'Mean ± 95 % CI half-width [%] at the given sim time (the last column: '
              'the end of the trials), from coverage.csv. Fig. 6 is `curves_<world>.png`.']
     for metric in metrics:
-        rows = over_time(trials, metric, times)
+        rows = over_time(trials, metric, times, paper)
         if not rows:
             continue
         lines += ['', '### %s [%%]' % metric, '']
@@ -483,7 +483,7 @@ def write_report(out_dir, paper_path=None):
     paper = load_paper(paper_path)
     rows = table(trials, paper)
     paths = []
-    md = markdown(out_dir, trials, rows, claims(trials, paper)) + '\n'.join(over_time_markdown(trials)) + '\n'
+    md = markdown(out_dir, trials, rows, claims(trials, paper)) + '\n'.join(over_time_markdown(trials, paper=paper)) + '\n'
     for name, text in (('table.md', md),
                        ('table.csv', csv_text(rows))):
         paths.append(os.path.join(out_dir, name))
