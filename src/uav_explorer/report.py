@@ -191,6 +191,11 @@ def bootstrap_diff_ci(a, b, seed=0, n=10000, level=0.95):
     return float(lo), float(hi)
 
 
+def _interrupted(t):
+    """A trial stopped from outside (Ctrl-C of its sweep or roslaunch): not a failure, just not run."""
+    return t.get('status') != 'ok' and str(t.get('reason', '')).startswith('interrupted')
+
+
 def _ok(trials, world, strategy):
     return [t for t in trials if t['world'] == world and t['strategy'] == strategy
             and t.get('status') == 'ok']
@@ -239,7 +244,9 @@ def table(trials, paper):
             if not cell:
                 continue
             ok = _ok(trials, world, strategy)
-            row = {'world': world, 'strategy': strategy, 'n_ok': len(ok), 'n_failed': len(cell) - len(ok)}
+            stopped = sum(1 for t in cell if _interrupted(t))
+            row = {'world': world, 'strategy': strategy, 'n_ok': len(ok), 'n_failed': len(cell) - len(ok) - stopped,
+                   'n_interrupted': stopped}
             for metric in CSV_METRICS:
                 x = _values(trials, world, strategy, metric)
                 row[metric] = Stat(x.size, *mean_ci(x))
@@ -362,12 +369,15 @@ def markdown(out_dir, trials, rows, claim_rows):
     strategies = list(dict.fromkeys(r['strategy'] for r in rows))
     by_cell = {(r['world'], r['strategy']): r for r in rows}
     n_ok = sum(r['n_ok'] for r in rows)
+    n_stopped = sum(r['n_interrupted'] for r in rows)
     seeds = sorted({t['seed'] for t in trials}, key=lambda s: (not isinstance(s, int), str(s).zfill(12)))
     durations = sorted({t.get('duration') for t in trials}, key=lambda d: (d is None, d or 0))
     dur_text = ', '.join('unknown' if d is None else '%g s' % d for d in durations)
     lines = ['# Sweep report: %s' % os.path.basename(os.path.abspath(out_dir)), '',
-             '%d trials (%d ok, %d failed); worlds: %s; strategies: %s.'
-             % (len(trials), n_ok, len(trials) - n_ok, ', '.join(worlds), ', '.join(strategies)),
+             '%d trials (%d ok, %d failed%s); worlds: %s; strategies: %s.'
+             % (len(trials), n_ok, len(trials) - n_ok - n_stopped,
+                ', %d interrupted: not finished, they run when the sweep is resumed' % n_stopped if n_stopped else '',
+                ', '.join(worlds), ', '.join(strategies)),
              '%d seeds (%s); sim duration: %s.' % (len(seeds), _seed_text(seeds), dur_text)]
     if len(durations) > 1:
         lines.append('**The trials have differing durations (%s): means and curves mix trials of '

@@ -233,3 +233,16 @@ def test_over_time_gives_the_mean_curve_at_each_time_and_at_the_end(tmp_path):
     assert h_end == pytest.approx(127.06, rel=1e-3)
     text = '\n'.join(report.over_time_markdown(trials, metrics=('mesh_coverage',), times=(5.0,)))
     assert '| single_target | frontier | 2 | 35.0 ± 63.5 | 70.0 ± 127.1 |' in text
+
+
+def test_an_interrupted_trial_is_not_counted_as_failed(tmp_path):
+    trials = sweep(tmp_path, {('single_target', 'frontier'): [0.8, 0.6]})
+    folder = add_trial(tmp_path, 'single_target', 'frontier', 2, status='failed', curve=False)
+    s = json.loads((folder / 'summary.json').read_text())
+    s['reason'] = 'interrupted at t=12.00 s of 570 s'
+    (folder / 'summary.json').write_text(json.dumps(s))
+    trials = report.load_trials(str(tmp_path))
+    (row,) = report.table(trials, report.load_paper())
+    assert (row['n_ok'], row['n_failed'], row['n_interrupted']) == (2, 0, 1)
+    text = report.markdown(str(tmp_path), trials, [row], [])
+    assert '3 trials (2 ok, 0 failed, 1 interrupted' in text
