@@ -1,17 +1,12 @@
 """Shared by the benchmarks: run a launch file on a private master and read the sim's last line."""
 import os
 import re
-import socket
 import subprocess
 import time
 
+from uav_explorer.sweep import free_port  # noqa: F401 (the benchmarks import it from here)
+
 STOPPED = re.compile(r'sim: stopped at t=([0-9.]+) s after ([0-9.]+) s wall \(real-time factor ([0-9.]+)\)')
-
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(('127.0.0.1', 0))
-        return s.getsockname()[1]
 
 
 def run_until_sim_stops(launch, args, timeout=1800):

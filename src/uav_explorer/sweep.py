@@ -91,14 +91,14 @@ def check_args(a):
     except OSError as e:
         raise SweepError('--out %s is not a writable directory: %s' % (a.out, e.strerror or e))
     settings = settings_of(a)
-    recorded = read_json(os.path.join(a.out, 'sweep.json'))
+    recorded = trial_dir.read_json(os.path.join(a.out, 'sweep.json'))
     if recorded is not None and recorded.get('settings') != settings:
         raise SweepError('--out %s holds a sweep of other settings (%s); these are %s: use another DIR'
                          % (a.out, json.dumps(recorded.get('settings')), json.dumps(settings)))
     for root, _dirs, files in os.walk(a.out):
         if 'summary.json' in files:
-            s = read_json(os.path.join(root, 'summary.json'))
-            if s is not None and s.get('status') == 'ok' and float(s.get('duration', -1)) != float(a.duration):
+            s = trial_dir.read_summary(root)
+            if s is not None and s.get('status') == 'ok' and not same_duration(s, a.duration):
                 raise SweepError('--out %s holds a trial of duration %s s (%s), not %g s: use another DIR'
                                  % (a.out, s.get('duration'), root, a.duration))
 
@@ -107,17 +107,13 @@ def settings_of(a):
     return {'duration': float(a.duration), 'record': bool(a.record)}
 
 
-def read_json(path):
-    try:
-        with open(path) as f:
-            return json.load(f)
-    except (OSError, ValueError):
-        return None
+def same_duration(summary, duration):
+    return float(summary.get('duration', -1)) == float(duration)
 
 
-def is_done(folder, duration):
-    s = trial_dir.read_summary(folder)
-    return bool(s) and s.get('status') == 'ok' and float(s.get('duration', -1)) == float(duration)
+def is_done(summary, duration):
+    """Whether a trial's summary (or None) is a complete trial of this duration."""
+    return bool(summary) and summary.get('status') == 'ok' and same_duration(summary, duration)
 
 
 def fmt_time(seconds):
@@ -199,20 +195,19 @@ class Trial:
 
     def finish(self, reason):
         self.log.close()
-        s = trial_dir.read_summary(self.dir)
-        if reason is None and is_done(self.dir, self.a.duration):
+        s = trial_dir.read_summary(self.dir) or {}
+        if reason is None and is_done(s, self.a.duration):
             return True, ''
         if reason is None:
-            reason = (s or {}).get('reason') or ('roslaunch exited with %s and wrote no summary.json'
-                                                 % self.proc.returncode)
+            reason = s.get('reason') or ('roslaunch exited with %s and wrote no summary.json'
+                                         % self.proc.returncode)
         reason = '%s (log: %s)' % (reason, os.path.relpath(self.log.name, self.a.out))
-        self.write_failed(reason)
+        self.write_failed(s, reason)
         return False, reason
 
-    def write_failed(self, reason):
-        """A failed trial keeps a summary saying so, so the report lists it."""
+    def write_failed(self, s, reason):
+        """A failed trial keeps a summary saying so (s: what the trial wrote), so the report lists it."""
         os.makedirs(self.dir, exist_ok=True)
-        s = trial_dir.read_summary(self.dir) or {}
         s.update({'status': 'failed', 'reason': reason, 'world': self.world, 'strategy': self.strategy,
                   'seed': self.seed, 'duration': float(self.a.duration), 'attempts': self.attempts})
         trial_dir.write_atomic(os.path.join(self.dir, 'summary.json'), json.dumps(s, indent=2) + '\n')
@@ -242,9 +237,9 @@ def run(a, stream=None):
         fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
     except OSError:
         raise SweepError('--out %s: another sweep is running in it' % a.out)
-    record = read_json(os.path.join(a.out, 'sweep.json')) or {'settings': settings_of(a), 'runs': []}
+    record = trial_dir.read_json(os.path.join(a.out, 'sweep.json')) or {'settings': settings_of(a), 'runs': []}
     trials = [Trial(a.out, w, s, seed, a) for w, s, seed in plan(a.worlds, a.strategies, a.seeds)]
-    todo = [t for t in trials if not is_done(t.dir, a.duration)]
+    todo = [t for t in trials if not is_done(trial_dir.read_summary(t.dir), a.duration)]
     skipped = len(trials) - len(todo)
     stream.write('sweep: %d trials (%d worlds x %d strategies x %d seeds, %g s each), %d already complete, '
                  '%d to run, %d at a time, into %s\n' % (len(trials), len(a.worlds), len(a.strategies), a.seeds,
@@ -321,8 +316,8 @@ def parser():
     ap = argparse.ArgumentParser(prog='sweep', description=__doc__.split('\n\n')[0],
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument('--worlds', nargs='+', default=['single_target', 'multiple_targets'],
-                    type=lambda s: s.strip(','), help='world names (or world YAML paths)')
-    ap.add_argument('--strategies', nargs='+', default=list(STRATEGIES), type=lambda s: s.strip(','))
+                    help='world names (or world YAML paths), space- or comma-separated')
+    ap.add_argument('--strategies', nargs='+', default=list(STRATEGIES), help='space- or comma-separated')
     ap.add_argument('--seeds', type=int, default=10, help='N: seeds 0 .. N-1')
     ap.add_argument('--duration', type=float, default=570.0, help='[s] of sim time per trial')
     ap.add_argument('--jobs', type=int, default=2, help='trials at a time')

@@ -33,13 +33,18 @@ def write_atomic(path, text):
         raise
 
 
-def read_summary(folder):
-    """The summary.json of a trial directory, or None if there is none (or it is unreadable)."""
+def read_json(path):
+    """The JSON document in path, or None if there is none (or it is unreadable)."""
     try:
-        with open(os.path.join(folder, 'summary.json')) as f:
+        with open(path) as f:
             return json.load(f)
     except (OSError, ValueError):
         return None
+
+
+def read_summary(folder):
+    """The summary.json of a trial directory, or None if there is none (or it is unreadable)."""
+    return read_json(os.path.join(folder, 'summary.json'))
 
 
 def is_complete(folder):

@@ -16,7 +16,6 @@ import re
 import select
 import shutil
 import signal
-import socket
 import subprocess
 import tempfile
 import time
@@ -28,15 +27,10 @@ import rospy
 import rostest
 
 from uav_explorer import screenshot
+from uav_explorer.sweep import free_port
 
 SCREEN = (1280, 800)
 PLAY_DONE = re.compile(r'\[play-\d+\] process has (finished cleanly|died.*)')
-
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(('127.0.0.1', 0))
-        return s.getsockname()[1]
 
 
 def master_env(env, port):

@@ -5,7 +5,6 @@ octomap-tools read — with zero collisions. Also: an unknown strategy is refuse
 import csv
 import json
 import os
-import socket
 import subprocess
 import tempfile
 import unittest
@@ -13,11 +12,7 @@ import unittest
 import rospy
 import rostest
 
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(('127.0.0.1', 0))
-        return s.getsockname()[1]
+from uav_explorer.sweep import free_port
 
 
 def run_trial(out, timeout, **args):
