@@ -260,7 +260,7 @@ def table(trials, paper):
 
 def _missing(trials, world, strategy, n):
     failed = sum(1 for t in trials if t['world'] == world and t['strategy'] == strategy
-                 and t.get('status') != 'ok')
+                 and t.get('status') != 'ok' and not _interrupted(t))
     return '%s/%s has %d ok trial%s%s (needs >= 2)' % (world, strategy, n, '' if n == 1 else 's',
                                                        ', %d failed' % failed if failed else '')
 
