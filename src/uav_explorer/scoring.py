@@ -292,13 +292,35 @@ class Scorer:
             'occupied_voxels': int(len(c)),
         }
 
-    def _grid_score(self, centers):
+    def covered(self, occupied_centers):
+        """Which ground-truth samples have an occupied voxel centre within tol (the per-sample
+        verdict behind the completeness metrics; no accuracy is computed).
+
+        Args:
+            occupied_centers (np.ndarray): (M, 3) [m], as for :meth:`score`.
+
+        Returns:
+            np.ndarray: (N,) bool over ``samples``.
+        """
+        c = np.asarray(occupied_centers, dtype=np.float64).reshape(-1, 3)
+        if len(c) == 0:
+            return np.zeros(len(self.samples), bool)
+        if self.resolution is not None and self._on_grid(c):
+            return self._grid_covered(c)[0]
+        d, _ = cKDTree(c).query(self.samples, distance_upper_bound=2 * self._tol)
+        return d <= self._tol
+
+    def _grid_covered(self, centers):
+        """(covered (N,) bool, lin, inv, near): the grid path's coverage and the voxel keys."""
         lin, inv = np.unique(_linear(voxel_keys(centers, self.resolution)), return_inverse=True)
         pos = np.minimum(np.searchsorted(self._near_keys, lin), len(self._near_keys) - 1)
         near = self._near_keys[pos] == lin
         occ = np.zeros(len(self._near_keys), np.float32)
         occ[pos[near]] = 1.0
-        covered = (self._cover @ occ) > 0
+        return (self._cover @ occ) > 0, lin, inv, near
+
+    def _grid_score(self, centers):
+        covered, lin, inv, near = self._grid_covered(centers)
         accurate = near.copy()
         accurate[~near] = self._extra(lin[~near])
         return covered, accurate[inv.ravel()]

@@ -12,16 +12,6 @@ RES = 0.05
 
 
 @pytest.fixture(scope='module')
-def single():
-    return load_world('single_target')
-
-
-@pytest.fixture(scope='module')
-def scorer(single):
-    return scoring.Scorer(single)
-
-
-@pytest.fixture(scope='module')
 def kd_scorer(single):
     return scoring.Scorer(single, resolution=None)
 
@@ -177,6 +167,12 @@ def test_grid_and_kd_tree_paths_agree(scorer, kd_scorer):
     assert a == b
     assert scorer.score(noisy) == a  # memoised verdicts change nothing
     assert 0.0 < a['surface_accuracy'] < 1.0 and 0.0 < a['surface_completeness'] < 1.0
+    # The per-sample verdict behind completeness is the same on both paths, and is what score counts.
+    covered = scorer.covered(noisy)
+    np.testing.assert_array_equal(covered, kd_scorer.covered(noisy))
+    assert covered.mean() == a['surface_completeness']
+    assert covered[scorer.target].mean() == a['target_completeness']
+    assert not scorer.covered(np.zeros((0, 3))).any()
 
 
 # --- OcTree extraction and files ------------------------------------------------------------------

@@ -1,0 +1,173 @@
+"""What a map missed: the completeness metrics of one trial broken down by surface, height and side.
+
+ROS-free. ``target_completeness`` says how much of the ducks is in the map, not which part is not;
+this says where the missed ground-truth samples (DESIGN.md §5) are: per surface of the world, per
+height band, and per side of each target (the azimuth of a sample about its object's footprint
+centre, 0° facing +x, 90° facing +y). It is how we found that all autonomous strategies end at the
+same ceiling on single_target (the misses all lie below 0.19 m, under the duck's body) and that
+frontier exploration sees the duck's far side last.
+
+    python -m uav_explorer.breakdown TRIAL_DIR [--world NAME] [--z-step 0.2] [--sectors 8] [--json]
+
+TRIAL_DIR is a trial directory (its ``map.bt`` is scored, its ``summary.json`` names the world) or a
+``.bt``/``.ot`` file with ``--world``. Exit status 2 on bad input, with the reason.
+"""
+import argparse
+import json
+import os
+import sys
+
+import numpy as np
+
+from uav_explorer import scoring, trial
+from uav_explorer.world import load_world
+
+
+def bands(values, covered, edges):
+    """Rows (lo, hi, samples, covered fraction or None) of values binned by edges (lo <= v < hi; the
+    last bin also takes v == its hi)."""
+    values = np.asarray(values, dtype=np.float64)
+    idx = np.clip(np.searchsorted(edges, values, side='right') - 1, 0, len(edges) - 2)
+    rows = []
+    for i in range(len(edges) - 1):
+        m = idx == i
+        n = int(m.sum())
+        rows.append((float(edges[i]), float(edges[i + 1]), n, float(covered[m].mean()) if n else None))
+    return rows
+
+
+def height_edges(z, step):
+    """Band edges [m] from 0 (or below, if samples are) in steps of step up to the highest sample."""
+    if step <= 0:
+        raise ValueError('z step must be > 0, got %r' % (step,))
+    lo = min(0.0, float(np.floor(np.min(z) / step) * step)) if len(z) else 0.0
+    hi = float(np.max(z)) if len(z) else step
+    n = max(1, int(np.ceil((hi - lo) / step - 1e-9)))
+    return lo + step * np.arange(n + 1)
+
+
+def azimuths(points, centres_xy):
+    """Degrees in [-180, 180) of each point about its own centre (rows of centres_xy)."""
+    d = np.asarray(points)[:, :2] - np.asarray(centres_xy)
+    a = np.degrees(np.arctan2(d[:, 1], d[:, 0]))
+    return np.where(a >= 180.0, a - 360.0, a)
+
+
+def footprint_centre(surface):
+    """(2,) x/y centre [m] of a surface's axis-aligned bounds."""
+    lo, hi = surface.aabb()
+    return (lo[:2] + hi[:2]) / 2
+
+
+def breakdown(scorer, world, centers, z_step=0.2, sectors=8):
+    """The breakdown of one map.
+
+    Args:
+        scorer (scoring.Scorer): of ``world``.
+        world (uav_explorer.world.World): the world.
+        centers (np.ndarray): (M, 3) occupied voxel centres [m] (:func:`scoring.occupied_centers`).
+        z_step (float): height band [m].
+        sectors (int): sides per target (azimuth sectors of 360 / sectors degrees).
+
+    Returns:
+        dict: ``surface_completeness``, ``target_completeness`` (None without targets), ``surfaces``
+        (rows name, target, samples, covered), and for the target samples ``target_height`` and
+        ``target_side`` (rows lo, hi, samples, covered fraction or None).
+    """
+    if int(sectors) < 1:
+        raise ValueError('sectors must be >= 1, got %r' % (sectors,))
+    covered = scorer.covered(centers)
+    surfaces = world.surfaces()
+    rows = []
+    for i, s in enumerate(surfaces):
+        m = scorer.surface == i
+        if m.any():
+            rows.append({'name': s.name, 'target': bool(s.target), 'samples': int(m.sum()),
+                         'covered': float(covered[m].mean())})
+    out = {'surface_completeness': float(covered.mean()) if len(covered) else 0.0,
+           'target_completeness': None, 'surfaces': rows, 'target_height': [], 'target_side': []}
+    t = scorer.target
+    if not t.any():
+        return out
+    pts, cov = scorer.samples[t], covered[t]
+    centres = np.array([footprint_centre(s) for s in surfaces])
+    out['target_completeness'] = float(cov.mean())
+    out['target_height'] = bands(pts[:, 2], cov, height_edges(pts[:, 2], z_step))
+    width = 360.0 / int(sectors)
+    out['target_side'] = bands(azimuths(pts, centres[scorer.surface[t]]), cov,
+                               -180.0 + width * np.arange(int(sectors) + 1))
+    return out
+
+
+def _pct(v):
+    return '   n/a' if v is None else '%5.1f%%' % (100 * v)
+
+
+def format_text(result, title):
+    """The breakdown as text for a terminal."""
+    lines = [title,
+             'surface_completeness %s, target_completeness %s' % (_pct(result['surface_completeness']).strip(),
+                                                                 _pct(result['target_completeness']).strip()),
+             'by surface (samples, covered):']
+    for r in result['surfaces']:
+        lines.append('  %-24s %6d %s%s' % (r['name'], r['samples'], _pct(r['covered']),
+                                          '  (target)' if r['target'] else ''))
+    if result['target_height']:
+        lines.append('target samples by height [m] (samples, covered, missed):')
+        for lo, hi, n, f in result['target_height']:
+            lines.append('  [%5.2f, %5.2f) %6d %s %6d' % (lo, hi, n, _pct(f), 0 if f is None else round(n * (1 - f))))
+        lines.append('target samples by side, azimuth about the target centre [deg] (samples, covered, missed):')
+        for lo, hi, n, f in result['target_side']:
+            lines.append('  [%+6.1f, %+6.1f) %6d %s %6d' % (lo, hi, n, _pct(f), 0 if f is None else round(n * (1 - f))))
+    return '\n'.join(lines)
+
+
+def parser():
+    ap = argparse.ArgumentParser(prog='breakdown', description=__doc__.split('\n\n')[0])
+    ap.add_argument('path', help='a trial directory (map.bt, summary.json) or a .bt/.ot file')
+    ap.add_argument('--world', help="world name or YAML path (default: the trial's summary.json)")
+    ap.add_argument('--z-step', type=float, default=0.2, help='height band [m] (0.2)')
+    ap.add_argument('--sectors', type=int, default=8, help='sides per target (8)')
+    ap.add_argument('--json', action='store_true', help='print JSON instead of text')
+    return ap
+
+
+def resolve(path, world_name):
+    """(map path, world name) from the command line; raises ValueError with the reason."""
+    if os.path.isdir(path):
+        bt = os.path.join(path, 'map.bt')
+        if not os.path.isfile(bt):
+            raise ValueError('%s: no map.bt in this trial directory' % path)
+        if world_name is None:
+            summary = trial.read_summary(path)
+            if not summary or not summary.get('world'):
+                raise ValueError('%s: no readable summary.json naming the world; pass --world' % path)
+            world_name = summary['world']
+        return bt, world_name
+    if not os.path.isfile(path):
+        raise ValueError('%s: no such trial directory or map file' % path)
+    if world_name is None:
+        raise ValueError('%s: a map file needs --world' % path)
+    return path, world_name
+
+
+def main(argv=None):
+    args = parser().parse_args(argv)
+    try:
+        bt, world_name = resolve(args.path, args.world)
+        world = load_world(world_name)
+        tree = scoring.read_tree(bt)
+        result = breakdown(scoring.Scorer(world), world, scoring.occupied_centers(tree),
+                           z_step=args.z_step, sectors=args.sectors)
+    except (ValueError, OSError) as e:
+        print('breakdown: %s' % e, file=sys.stderr)
+        return 2
+    if args.json:
+        print(json.dumps(dict(result, map=bt, world=world_name), indent=1))
+    else:
+        print(format_text(result, '%s (world %s)' % (bt, world_name)))
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

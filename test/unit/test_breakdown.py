@@ -1,0 +1,85 @@
+"""What a map missed (uav_explorer.breakdown): per surface, height band and side of the targets."""
+import json
+
+import numpy as np
+import octomap
+import pytest
+
+from uav_explorer import breakdown
+
+RES = 0.05
+
+
+def voxelise(points):
+    return (np.unique(np.floor(points / RES).astype(np.int64), axis=0) + 0.5) * RES
+
+
+def duck(scorer):
+    return scorer.samples[scorer.target]
+
+
+def test_a_map_of_the_ducks_plus_x_half_above_half_a_metre(single, scorer):
+    d = duck(scorer)
+    seen = d[(d[:, 0] > 5.0) & (d[:, 2] >= 0.5)]
+    result = breakdown.breakdown(scorer, single, voxelise(seen), z_step=0.5, sectors=4)
+    rows = {r['name']: r for r in result['surfaces']}
+    assert rows['duck']['target'] and rows['duck']['samples'] == len(d)
+    assert rows['floor']['covered'] == 0.0 and not rows['floor']['target']
+    assert result['target_completeness'] == pytest.approx(rows['duck']['covered'])
+    # Height bands of 0.5 m: nothing below 0.5 m (voxels reach 0.1 m down at most with tol).
+    heights = result['target_height']
+    assert heights[0][:2] == (0.0, 0.5) and heights[0][3] < 0.1
+    for lo, hi, n, f in heights[1:]:
+        band = d[(d[:, 2] >= lo) & (d[:, 2] < hi)]
+        # Covered: every sample of the band on the +x side (beyond the tolerance), none far on -x.
+        assert (band[:, 0] > 5.1).sum() <= round(n * f) <= (band[:, 0] > 4.85).sum()
+    assert sum(n for _, _, n, _ in heights) == len(d)
+    # Sides about the duck's footprint centre (5, 5): the +x sectors [-90, 0) and [0, 90) are mostly
+    # in the map, the -x ones [-180, -90) and [90, 180) only where they reach x = 5 (the tolerance).
+    sides = result['target_side']
+    assert [(lo, hi) for lo, hi, _, _ in sides] == [(-180, -90), (-90, 0), (0, 90), (90, 180)]
+    az = breakdown.azimuths(d, [[5.0, 5.0]] * len(d))
+    for lo, hi, n, f in sides:
+        side = d[(az >= lo) & (az < hi)]
+        assert n == len(side)
+        assert ((side[:, 0] > 5.1) & (side[:, 2] >= 0.6)).sum() <= round(n * f) <= (side[:, 0] > 4.85).sum()
+    assert sides[1][3] > 0.5 and sides[2][3] > 0.5 and sides[0][3] < 0.1 and sides[3][3] < 0.1
+
+
+def test_bands_put_each_value_in_one_bin_and_the_top_edge_in_the_last():
+    rows = breakdown.bands([0.0, 0.1, 0.5, 1.0], np.array([True, False, True, True]), np.array([0.0, 0.5, 1.0]))
+    assert rows == [(0.0, 0.5, 2, 0.5), (0.5, 1.0, 2, 1.0)]
+    assert breakdown.bands([], np.zeros(0, bool), np.array([0.0, 1.0])) == [(0.0, 1.0, 0, None)]
+    np.testing.assert_allclose(breakdown.height_edges(np.array([0.05, 1.53]), 0.2), np.arange(9) * 0.2)
+    with pytest.raises(ValueError, match='z step'):
+        breakdown.height_edges(np.array([1.0]), 0)
+    np.testing.assert_allclose(breakdown.azimuths([[6, 5, 0], [5, 6, 0], [4, 5, 0]], [[5, 5]] * 3), [0, 90, -180])
+
+
+def test_cli_reads_a_trial_directory_and_refuses_bad_input(tmp_path, scorer, capsys):
+    trial_dir = tmp_path / 'trial'
+    trial_dir.mkdir()
+    tree = octomap.OcTree(RES)
+    tree.updateNodes(voxelise(duck(scorer)), True)
+    assert tree.writeBinary(str(trial_dir / 'map.bt').encode())
+    # No summary.json: the world is unknown.
+    assert breakdown.main([str(trial_dir)]) == 2
+    assert 'pass --world' in capsys.readouterr().err
+    (trial_dir / 'summary.json').write_text(json.dumps({'world': 'single_target', 'status': 'ok'}))
+    assert breakdown.main([str(trial_dir), '--json']) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out['world'] == 'single_target' and out['target_completeness'] == 1.0
+    assert breakdown.main([str(trial_dir / 'map.bt'), '--world', 'single_target']) == 0
+    text = capsys.readouterr().out
+    assert 'target_completeness 100.0%' in text and 'by side' in text
+    assert breakdown.main([str(tmp_path / 'nothing')]) == 2
+    assert 'no such trial directory' in capsys.readouterr().err
+    assert breakdown.main([str(trial_dir / 'map.bt')]) == 2
+    assert 'needs --world' in capsys.readouterr().err
+    assert breakdown.main([str(trial_dir), '--world', 'atlantis']) == 2
+    assert 'valid names' in capsys.readouterr().err
+    (tmp_path / 'empty').mkdir()
+    assert breakdown.main([str(tmp_path / 'empty')]) == 2
+    assert 'no map.bt' in capsys.readouterr().err
+    assert breakdown.main([str(trial_dir), '--sectors', '0']) == 2
+    assert 'sectors' in capsys.readouterr().err
