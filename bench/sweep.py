@@ -3,11 +3,13 @@
 
 Runs the same small sweep (single_target; random_walk, frontier; 2 seeds; 60 s of sim time: 4 trials)
 with --jobs 1 and with --jobs 2 into fresh directories, and prints each wall time, the speed-up over
-real time (sim seconds of all trials / wall seconds) and the jobs-2 / jobs-1 ratio. With a sweep
-directory as argument it also prints that sweep's own record (sweep.json): trials, wall time, speed-up
-and the 80-trial projection.
+real time (sim seconds of all trials / wall seconds) and the jobs-2 / jobs-1 ratio. With ``--full
+DIR`` it prints that sweep's own record (sweep.json) instead: one line per run of the sweep command
+(jobs, trials finished, wall time; a run stopped by Ctrl-C also spent wall time on the trials it
+killed), then the total: trials, wall time, speed-up and the 80-trial projection. ``--compare`` runs
+the jobs comparison as well.
 
-Usage: bench/sweep.py [--duration 60] [--seeds 2] [--full DIR]
+Usage: bench/sweep.py [--duration 60] [--seeds 2] [--full DIR [--compare]]
 """
 import argparse
 import json
@@ -43,6 +45,11 @@ def full_record(path):
     wall = sum(r['wall_s'] for r in runs)
     per_trial = [w for r in runs for w in r['trial_wall_s']]
     jobs = sorted({r['jobs'] for r in runs})
+    for i, r in enumerate(runs, 1):
+        n = r['trials_run']
+        print('  run %d: --jobs %d, %d trials finished in %.0f s wall (%s)%s'
+              % (i, r['jobs'], n, r['wall_s'], '%.0f s wall per trial' % (r['wall_s'] / n) if n else 'none finished',
+                 ', stopped by Ctrl-C' if r.get('interrupted') else ''))
     speed = trials * duration / wall if wall else float('nan')
     print('full sweep %s: %d trials of %g s run in %.0f s wall (%.2f h) over %d run(s), --jobs %s; '
           'speed-up over real time %.2fx; median trial %.0f s wall; 80 trials at this pace: %.2f h (target <= 2 h)'
@@ -56,8 +63,12 @@ def main():
     ap.add_argument('--duration', type=float, default=60.0)
     ap.add_argument('--seeds', type=int, default=2)
     ap.add_argument('--full', help='a sweep directory whose sweep.json to report')
+    ap.add_argument('--compare', action='store_true', help='with --full: run the jobs comparison too')
     a = ap.parse_args()
     print(describe())
+    if a.full and not a.compare:
+        full_record(a.full)
+        return
     n = 2 * a.seeds
     root = tempfile.mkdtemp(prefix='uav_explorer_bench_sweep_')
     walls = {}
