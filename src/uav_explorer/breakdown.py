@@ -114,12 +114,16 @@ def format_text(result, title):
                                           '  (target)' if r['target'] else ''))
     if result['target_height']:
         lines.append('target samples by height [m] (samples, covered, missed):')
-        for lo, hi, n, f in result['target_height']:
-            lines.append('  [%5.2f, %5.2f) %6d %s %6d' % (lo, hi, n, _pct(f), 0 if f is None else round(n * (1 - f))))
+        lines += _band_lines(result['target_height'], '[%5.2f, %5.2f)')
         lines.append('target samples by side, azimuth about the target centre [deg] (samples, covered, missed):')
-        for lo, hi, n, f in result['target_side']:
-            lines.append('  [%+6.1f, %+6.1f) %6d %s %6d' % (lo, hi, n, _pct(f), 0 if f is None else round(n * (1 - f))))
+        lines += _band_lines(result['target_side'], '[%+6.1f, %+6.1f)')
     return '\n'.join(lines)
+
+
+def _band_lines(rows, edges_fmt):
+    """One line per (lo, hi, samples, covered fraction) row: edges, samples, covered, missed."""
+    return ['  %s %6d %s %6d' % (edges_fmt % (lo, hi), n, _pct(f), 0 if f is None else round(n * (1 - f)))
+            for lo, hi, n, f in rows]
 
 
 def parser():
