@@ -26,7 +26,6 @@ import argparse
 import csv
 import glob
 import io
-import json
 import logging
 import math
 import os
@@ -39,7 +38,7 @@ from scipy import stats
 
 from uav_explorer import curves
 from uav_explorer.nbv import STRATEGIES
-from uav_explorer.trial import write_atomic
+from uav_explorer.trial import read_object, write_atomic
 
 LOG = logging.getLogger(__name__)
 
@@ -77,13 +76,7 @@ def load_trials(out_dir):
     """
     trials = []
     for path in sorted(glob.glob(os.path.join(out_dir, '*', '*', '*', 'summary.json'))):
-        try:
-            with open(path) as f:
-                summary = json.load(f)
-        except ValueError as e:
-            raise ValueError('%s: malformed summary.json (%s)' % (path, e)) from None
-        if not isinstance(summary, dict):
-            raise ValueError('%s: malformed summary.json (not a JSON object)' % path)
+        summary = read_object(path)
         folder = os.path.dirname(path)
         parts = folder.split(os.sep)
         summary.setdefault('world', parts[-3])

@@ -42,6 +42,22 @@ def read_json(path):
         return None
 
 
+def read_object(path):
+    """The JSON object in path.
+
+    Raises:
+        OSError: path cannot be read. ValueError: it is not a JSON object (the message names the file).
+    """
+    with open(path) as f:
+        try:
+            doc = json.load(f)
+        except ValueError as e:
+            raise ValueError('%s: malformed %s (%s)' % (path, os.path.basename(path), e)) from None
+    if not isinstance(doc, dict):
+        raise ValueError('%s: malformed %s (not a JSON object)' % (path, os.path.basename(path)))
+    return doc
+
+
 def read_summary(folder):
     """The summary.json of a trial directory, or None if there is none (or it is unreadable)."""
     return read_json(os.path.join(folder, 'summary.json'))

@@ -1,0 +1,176 @@
+"""A sweep's trial records, small enough to keep in git: what the report reads, without maps, bags, logs.
+
+ROS-free. The reproduction takes hours of two cores; its maps, bags and logs stay out of git, so a
+lost results folder would lose the trials too. The records keep what the report needs (DESIGN.md §6):
+for every trial ``DIR/<world>/<strategy>/<seed>/`` its ``summary.json`` and its ``coverage.csv``
+thinned to one row every ``--step`` s of sim time (and the first and last rows), plus
+``DIR/sweep.json``, in the same layout. So
+
+- ``python -m uav_explorer.report RECORDS`` writes the same ``table.md`` as the full sweep (every
+  time it reads, 60, 120, 300 s and the end, is a kept row) and the figures from the kept rows;
+- copying records back into a sweep directory lets ``sweep`` resume there: their trials are done.
+
+::
+
+    python -m uav_explorer.records DIR DEST [--step 5]      # or: rosrun uav_explorer keep_records
+
+A trial already in DEST with the same summary is left alone (a full coverage.csv is not replaced by a
+thinned one). A world file under this package is recorded relative to it (``config/worlds/…``), so no
+machine's path is kept. Refused, with the reason and before anything is written (exit 2): a DIR
+without trials, a malformed summary.json or coverage.csv, a DEST holding a sweep of other settings, an
+unwritable DEST.
+"""
+import argparse
+import csv
+import glob
+import io
+import json
+import os
+import sys
+import tempfile
+
+from uav_explorer.trial import read_object, write_atomic
+
+#: [s] default sim-time step of the kept coverage.csv rows; the report's times are multiples of it.
+STEP = 5.0
+PACKAGE_DIR = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..'))
+WORLDS_DIR = os.path.join('config', 'worlds')
+
+
+class RecordsError(ValueError):
+    """Records cannot be kept; the message says what and where."""
+
+
+def thin(text, step, where='coverage.csv'):
+    """coverage.csv text keeping the header, the first and last rows and the rows at multiples of step.
+
+    Raises:
+        RecordsError: no ``t`` column, or a ``t`` that is not a number (the message names where).
+    """
+    rows = list(csv.reader(io.StringIO(text)))
+    if not rows or 't' not in rows[0]:
+        raise RecordsError('%s: no header with a t column' % where)
+    col = rows[0].index('t')
+    body = [r for r in rows[1:] if r]
+    kept = []
+    for i, r in enumerate(body):
+        try:
+            t = float(r[col])
+        except (IndexError, ValueError):
+            raise RecordsError('%s: row %d has no numeric t (%r)' % (where, i + 2, r[col] if len(r) > col else ''))
+        k = round(t / step)
+        if i in (0, len(body) - 1) or abs(t - k * step) < 1e-6:
+            kept.append(r)
+    out = io.StringIO()
+    csv.writer(out, lineterminator='\n').writerows([rows[0]] + kept)
+    return out.getvalue()
+
+
+def portable(summary):
+    """The summary with a world file of this package named relative to it (no machine's path)."""
+    path = summary.get('world_file')
+    if isinstance(path, str) and os.path.isabs(path):
+        parts = os.path.normpath(path).split(os.sep)
+        if len(parts) >= 3 and parts[-3:-1] == WORLDS_DIR.split(os.sep):
+            rel = os.path.join(WORLDS_DIR, parts[-1])
+            if os.path.isfile(os.path.join(PACKAGE_DIR, rel)):
+                summary = dict(summary, world_file=rel)
+    return summary
+
+
+def collect(src, step):
+    """Every record of src, read and checked: [(relative path, text)], the sweep.json text or None.
+
+    Raises:
+        RecordsError: src has no trials or a malformed coverage.csv. ValueError: a malformed JSON file.
+    """
+    files = []
+    summaries = sorted(glob.glob(os.path.join(src, '*', '*', '*', 'summary.json')))
+    if not summaries:
+        raise RecordsError('no trials under %s (expected %s)' % (
+            src, os.path.join(src, '<world>', '<strategy>', '<seed>', 'summary.json')))
+    for path in summaries:
+        folder = os.path.dirname(path)
+        rel = os.path.relpath(folder, src)
+        summary = portable(read_object(path))
+        files.append((os.path.join(rel, 'summary.json'), json.dumps(summary, indent=2) + '\n'))
+        cov = os.path.join(folder, 'coverage.csv')
+        if os.path.isfile(cov):
+            with open(cov, newline='') as f:
+                files.append((os.path.join(rel, 'coverage.csv'), thin(f.read(), step, cov)))
+    record = os.path.join(src, 'sweep.json')
+    sweep = None
+    if os.path.isfile(record):
+        sweep = json.dumps(read_object(record), indent=2) + '\n'
+    return files, sweep
+
+
+def keep(src, dest, step=STEP):
+    """Writes src's records into dest (each file atomically); returns (trials written, trials left alone).
+
+    Raises:
+        ValueError: bad src (see :func:`collect`), dest holds a sweep of other settings, or dest
+            cannot be written; nothing is written then.
+    """
+    if step <= 0:
+        raise RecordsError('--step must be > 0 s, not %g' % step)
+    if os.path.abspath(src) == os.path.abspath(dest):
+        raise RecordsError('DIR and DEST are the same folder (%s)' % src)
+    files, sweep = collect(src, step)
+    mine = os.path.join(dest, 'sweep.json')
+    if sweep is not None and os.path.isfile(mine):
+        theirs, ours = read_object(mine).get('settings'), json.loads(sweep).get('settings')
+        if theirs != ours:
+            raise RecordsError('%s holds a sweep of other settings (%s); %s has %s: use another DEST'
+                               % (dest, json.dumps(theirs), src, json.dumps(ours)))
+    try:
+        os.makedirs(dest, exist_ok=True)
+        tempfile.NamedTemporaryFile(dir=dest, prefix='.probe-').close()
+    except OSError as e:
+        raise RecordsError('%s is not a writable directory: %s' % (dest, e.strerror or e)) from None
+    written, same = 0, 0
+    by_trial = {}
+    for rel, text in files:
+        by_trial.setdefault(os.path.dirname(rel), []).append((rel, text))
+    for trial, items in sorted(by_trial.items()):
+        old = os.path.join(dest, trial, 'summary.json')
+        try:
+            unchanged = os.path.isfile(old) and portable(read_object(old)) == json.loads(items[0][1])
+        except ValueError:
+            unchanged = False
+        if unchanged:
+            same += 1
+            continue
+        os.makedirs(os.path.join(dest, trial), exist_ok=True)
+        for rel, text in reversed(items):   # coverage.csv first: a trial is done once its summary is there
+            write_atomic(os.path.join(dest, rel), text)
+        written += 1
+    if sweep is not None:
+        write_atomic(mine, sweep)
+    return written, same
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(prog='python -m uav_explorer.records',
+                                     description="Keeps a sweep's trial records (summary.json, coverage.csv "
+                                                 'every STEP s, sweep.json) in DEST, in the same layout.')
+    parser.add_argument('src', metavar='DIR', help='a sweep directory (or records) to copy from')
+    parser.add_argument('dest', metavar='DEST', help='where the records go (e.g. docs/reproduction)')
+    parser.add_argument('--step', type=float, default=STEP, help='[s] keep a coverage.csv row every STEP s '
+                        '(default %g; the report reads 60, 120, 300 s and the end)' % STEP)
+    a = parser.parse_args(argv)
+    if not os.path.isdir(a.src):
+        print('records: %s is not a directory' % a.src, file=sys.stderr)
+        return 2
+    try:
+        written, same = keep(a.src, a.dest, a.step)
+    except (OSError, ValueError) as e:
+        print('records: %s' % e, file=sys.stderr)
+        return 2
+    print('records: %d trial(s) of %s written to %s, %d already there (coverage.csv every %g s)'
+          % (written, a.src, a.dest, same, a.step))
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
