@@ -4,7 +4,7 @@ ROS-free. The reproduction takes hours of two cores; its maps, bags and logs sta
 lost results folder would lose the trials too. The records keep what the report needs (DESIGN.md §6):
 for every trial ``DIR/<world>/<strategy>/<seed>/`` its ``summary.json`` and its ``coverage.csv``
 thinned to one row every ``--step`` s of sim time (and the first and last rows), plus
-``DIR/sweep.json``, in the same layout. So
+``DIR/sweep.json``, in the same layout; a trial interrupted from outside is not a record. So
 
 - ``python -m uav_explorer.report RECORDS`` writes the same ``table.md`` as the full sweep (every
   time it reads, 60, 120, 300 s and the end, is a kept row) and the figures from the kept rows;
@@ -29,7 +29,7 @@ import os
 import sys
 import tempfile
 
-from uav_explorer.trial import read_object, write_atomic
+from uav_explorer.trial import interrupted, read_object, write_atomic
 
 #: [s] default sim-time step of the kept coverage.csv rows; the report's times are multiples of it.
 STEP = 5.0
@@ -93,6 +93,8 @@ def collect(src, step):
         folder = os.path.dirname(path)
         rel = os.path.relpath(folder, src)
         summary = portable(read_object(path))
+        if interrupted(summary):    # stopped from outside: nothing to report, the sweep runs it again
+            continue
         files.append((os.path.join(rel, 'summary.json'), json.dumps(summary, indent=2) + '\n'))
         cov = os.path.join(folder, 'coverage.csv')
         if os.path.isfile(cov):

@@ -38,7 +38,7 @@ from scipy import stats
 
 from uav_explorer import curves
 from uav_explorer.nbv import STRATEGIES
-from uav_explorer.trial import read_object, write_atomic
+from uav_explorer.trial import interrupted, read_object, write_atomic
 
 LOG = logging.getLogger(__name__)
 
@@ -184,11 +184,6 @@ def bootstrap_diff_ci(a, b, seed=0, n=10000, level=0.95):
     return float(lo), float(hi)
 
 
-def _interrupted(t):
-    """A trial stopped from outside (Ctrl-C of its sweep or roslaunch): not a failure, just not run."""
-    return t.get('status') != 'ok' and str(t.get('reason', '')).startswith('interrupted')
-
-
 def _ok(trials, world, strategy):
     return [t for t in trials if t['world'] == world and t['strategy'] == strategy
             and t.get('status') == 'ok']
@@ -237,7 +232,7 @@ def table(trials, paper):
             if not cell:
                 continue
             ok = _ok(trials, world, strategy)
-            stopped = sum(1 for t in cell if _interrupted(t))
+            stopped = sum(1 for t in cell if interrupted(t))
             row = {'world': world, 'strategy': strategy, 'n_ok': len(ok), 'n_failed': len(cell) - len(ok) - stopped,
                    'n_interrupted': stopped}
             for metric in CSV_METRICS:
@@ -253,7 +248,7 @@ def table(trials, paper):
 
 def _missing(trials, world, strategy, n):
     failed = sum(1 for t in trials if t['world'] == world and t['strategy'] == strategy
-                 and t.get('status') != 'ok' and not _interrupted(t))
+                 and t.get('status') != 'ok' and not interrupted(t))
     return '%s/%s has %d ok trial%s%s (needs >= 2)' % (world, strategy, n, '' if n == 1 else 's',
                                                        ', %d failed' % failed if failed else '')
 

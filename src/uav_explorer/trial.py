@@ -63,6 +63,11 @@ def read_summary(folder):
     return read_json(os.path.join(folder, 'summary.json'))
 
 
+def interrupted(summary):
+    """A trial stopped from outside (Ctrl-C of its sweep or roslaunch): not a failure, just not run."""
+    return summary.get('status') != 'ok' and str(summary.get('reason', '')).startswith('interrupted')
+
+
 def is_complete(folder):
     s = read_summary(folder)
     return bool(s) and s.get('status') == 'ok'

@@ -32,12 +32,17 @@ def add_trial(root, world, strategy, seed, final, status='ok', duration=570.0):
     return folder
 
 
-def a_sweep(root):
+def a_sweep(root, stopped=False):
     root.mkdir(parents=True)
     for seed, (a, b) in enumerate([(0.99, 0.95), (0.97, 0.96), (0.98, 0.93)]):
         add_trial(root, 'single_target', 'frontier_random', seed, a)
         add_trial(root, 'single_target', 'random_walk', seed, b)
     add_trial(root, 'single_target', 'random_walk', 3, 0.1, status='failed')
+    if stopped:     # Ctrl-C of the sweep stopped a trial: not a record, the sweep runs it again
+        folder = add_trial(root, 'single_target', 'frontier_random', 3, 0.01, status='failed')
+        summary = json.loads((folder / 'summary.json').read_text())
+        summary['reason'] = 'interrupted at t=4.00 s of 570 s'
+        (folder / 'summary.json').write_text(json.dumps(summary))
     (root / 'logs' / 'single_target_random_walk_0').mkdir(parents=True)
     (root / 'sweep.json').write_text(json.dumps({'settings': SETTINGS, 'runs': [{'jobs': 3, 'trials_run': 7}]}))
     return root
@@ -83,14 +88,15 @@ def test_world_file_of_the_package_is_kept_relative_a_users_own_as_is():
 
 
 def test_a_sweep_resumes_from_restored_records(tmp_path):
-    full = a_sweep(tmp_path / 'full')
+    full = a_sweep(tmp_path / 'full', stopped=True)
     kept = tmp_path / 'kept'
-    records.keep(str(full), str(kept))
+    assert records.keep(str(full), str(kept)) == (7, 0)
+    assert not (kept / 'single_target' / 'frontier_random' / '3').exists()     # the interrupted trial
     restored = tmp_path / 'restored'
     assert records.keep(str(kept), str(restored)) == (7, 0)
     for w, s, seed in sweep.plan(['single_target'], ['frontier_random', 'random_walk'], 4):
         done = sweep.is_done(read_summary(sweep.trial_path(str(restored), w, s, seed)), 570.0)
-        assert done == (seed < 3), (s, seed)       # seed 3 of random_walk failed: it runs again
+        assert done == (seed < 3), (s, seed)       # seed 3 failed or was stopped: it runs again
     args = sweep.parser().parse_args(['--worlds', 'single_target', '--strategies', 'random_walk',
                                       '--seeds', '4', '--duration', '570', '--out', str(restored)])
     sweep.check_args(args)                          # same settings: the sweep takes the folder
