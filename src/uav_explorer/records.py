@@ -22,18 +22,18 @@ unwritable DEST.
 """
 import argparse
 import csv
-import glob
 import io
 import json
 import os
 import sys
 import tempfile
 
-from uav_explorer.trial import interrupted, read_object, write_atomic
+from uav_explorer.trial import interrupted, no_trials, read_object, summary_paths, write_atomic
+from uav_explorer.world import world_names
 
 #: [s] default sim-time step of the kept coverage.csv rows; the report's times are multiples of it.
 STEP = 5.0
-PACKAGE_DIR = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..'))
+#: where a world file of this package lies, relative to the package.
 WORLDS_DIR = os.path.join('config', 'worlds')
 
 
@@ -70,41 +70,39 @@ def portable(summary):
     """The summary with a world file of this package named relative to it (no machine's path)."""
     path = summary.get('world_file')
     if isinstance(path, str) and os.path.isabs(path):
-        parts = os.path.normpath(path).split(os.sep)
-        if len(parts) >= 3 and parts[-3:-1] == WORLDS_DIR.split(os.sep):
-            rel = os.path.join(WORLDS_DIR, parts[-1])
-            if os.path.isfile(os.path.join(PACKAGE_DIR, rel)):
-                summary = dict(summary, world_file=rel)
+        folder, name = os.path.split(os.path.normpath(path))
+        if folder.endswith(os.sep + WORLDS_DIR) and name.endswith('.yaml') and name[:-5] in world_names():
+            summary = dict(summary, world_file=os.path.join(WORLDS_DIR, name))
     return summary
 
 
 def collect(src, step):
-    """Every record of src, read and checked: [(relative path, text)], the sweep.json text or None.
+    """Every record of src, read and checked before anything is written.
+
+    Returns:
+        tuple: ([(trial folder relative to src, portable summary, thinned coverage.csv text or None)],
+        the sweep.json document or None).
 
     Raises:
         RecordsError: src has no trials or a malformed coverage.csv. ValueError: a malformed JSON file.
     """
-    files = []
-    summaries = sorted(glob.glob(os.path.join(src, '*', '*', '*', 'summary.json')))
-    if not summaries:
-        raise RecordsError('no trials under %s (expected %s)' % (
-            src, os.path.join(src, '<world>', '<strategy>', '<seed>', 'summary.json')))
-    for path in summaries:
-        folder = os.path.dirname(path)
-        rel = os.path.relpath(folder, src)
+    trials = []
+    paths = summary_paths(src)
+    if not paths:
+        raise RecordsError(no_trials(src))
+    for path in paths:
         summary = portable(read_object(path))
         if interrupted(summary):    # stopped from outside: nothing to report, the sweep runs it again
             continue
-        files.append((os.path.join(rel, 'summary.json'), json.dumps(summary, indent=2) + '\n'))
+        folder = os.path.dirname(path)
         cov = os.path.join(folder, 'coverage.csv')
+        curve = None
         if os.path.isfile(cov):
             with open(cov, newline='') as f:
-                files.append((os.path.join(rel, 'coverage.csv'), thin(f.read(), step, cov)))
+                curve = thin(f.read(), step, cov)
+        trials.append((os.path.relpath(folder, src), summary, curve))
     record = os.path.join(src, 'sweep.json')
-    sweep = None
-    if os.path.isfile(record):
-        sweep = json.dumps(read_object(record), indent=2) + '\n'
-    return files, sweep
+    return trials, read_object(record) if os.path.isfile(record) else None
 
 
 def keep(src, dest, step=STEP):
@@ -118,10 +116,10 @@ def keep(src, dest, step=STEP):
         raise RecordsError('--step must be > 0 s, not %g' % step)
     if os.path.abspath(src) == os.path.abspath(dest):
         raise RecordsError('DIR and DEST are the same folder (%s)' % src)
-    files, sweep = collect(src, step)
+    trials, sweep = collect(src, step)
     mine = os.path.join(dest, 'sweep.json')
     if sweep is not None and os.path.isfile(mine):
-        theirs, ours = read_object(mine).get('settings'), json.loads(sweep).get('settings')
+        theirs, ours = read_object(mine).get('settings'), sweep.get('settings')
         if theirs != ours:
             raise RecordsError('%s holds a sweep of other settings (%s); %s has %s: use another DEST'
                                % (dest, json.dumps(theirs), src, json.dumps(ours)))
@@ -130,26 +128,22 @@ def keep(src, dest, step=STEP):
         tempfile.NamedTemporaryFile(dir=dest, prefix='.probe-').close()
     except OSError as e:
         raise RecordsError('%s is not a writable directory: %s' % (dest, e.strerror or e)) from None
-    written, same = 0, 0
-    by_trial = {}
-    for rel, text in files:
-        by_trial.setdefault(os.path.dirname(rel), []).append((rel, text))
-    for trial, items in sorted(by_trial.items()):
-        old = os.path.join(dest, trial, 'summary.json')
+    written = 0
+    for rel, summary, curve in trials:
+        folder = os.path.join(dest, rel)
         try:
-            unchanged = os.path.isfile(old) and portable(read_object(old)) == json.loads(items[0][1])
-        except ValueError:
-            unchanged = False
-        if unchanged:
-            same += 1
-            continue
-        os.makedirs(os.path.join(dest, trial), exist_ok=True)
-        for rel, text in reversed(items):   # coverage.csv first: a trial is done once its summary is there
-            write_atomic(os.path.join(dest, rel), text)
+            if portable(read_object(os.path.join(folder, 'summary.json'))) == summary:
+                continue
+        except (OSError, ValueError):
+            pass                        # none there, or unreadable: write it
+        os.makedirs(folder, exist_ok=True)
+        if curve is not None:           # coverage.csv first: a trial is done once its summary is there
+            write_atomic(os.path.join(folder, 'coverage.csv'), curve)
+        write_atomic(os.path.join(folder, 'summary.json'), json.dumps(summary, indent=2) + '\n')
         written += 1
     if sweep is not None:
-        write_atomic(mine, sweep)
-    return written, same
+        write_atomic(mine, json.dumps(sweep, indent=2) + '\n')
+    return written, len(trials) - written
 
 
 def main(argv=None):

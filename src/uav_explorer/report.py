@@ -24,7 +24,6 @@ Run as ``python -m uav_explorer.report DIR [--paper FILE]``.
 """
 import argparse
 import csv
-import glob
 import io
 import logging
 import math
@@ -38,7 +37,7 @@ from scipy import stats
 
 from uav_explorer import curves
 from uav_explorer.nbv import STRATEGIES
-from uav_explorer.trial import interrupted, read_object, write_atomic
+from uav_explorer.trial import interrupted, no_trials, read_object, summary_paths, write_atomic
 
 LOG = logging.getLogger(__name__)
 
@@ -75,7 +74,7 @@ def load_trials(out_dir):
         ValueError: a summary.json is not a JSON object (the message names the file).
     """
     trials = []
-    for path in sorted(glob.glob(os.path.join(out_dir, '*', '*', '*', 'summary.json'))):
+    for path in summary_paths(out_dir):
         summary = read_object(path)
         folder = os.path.dirname(path)
         parts = folder.split(os.sep)
@@ -476,8 +475,7 @@ def write_report(out_dir, paper_path=None):
     """
     trials = load_trials(out_dir)
     if not trials:
-        raise ValueError('no trials under %s (expected %s)' % (
-            out_dir, os.path.join(out_dir, '<world>', '<strategy>', '<seed>', 'summary.json')))
+        raise ValueError(no_trials(out_dir))
     paper = load_paper(paper_path)
     rows = table(trials, paper)
     paths = []

@@ -1,5 +1,6 @@
 """A trial directory (DESIGN.md §6): atomic files, the summary, refusing to overwrite. ROS-free."""
 import csv
+import glob
 import io
 import json
 import os
@@ -40,6 +41,17 @@ def read_json(path):
             return json.load(f)
     except (OSError, ValueError):
         return None
+
+
+def summary_paths(out_dir):
+    """The summary.json files of a sweep directory's trials (DIR/<world>/<strategy>/<seed>/), sorted."""
+    return sorted(glob.glob(os.path.join(out_dir, '*', '*', '*', 'summary.json')))
+
+
+def no_trials(out_dir):
+    """The message for a sweep directory without trials."""
+    return 'no trials under %s (expected %s)' % (
+        out_dir, os.path.join(out_dir, '<world>', '<strategy>', '<seed>', 'summary.json'))
 
 
 def read_object(path):

@@ -7,6 +7,7 @@ import pytest
 
 from uav_explorer import records, report, sweep
 from uav_explorer.trial import read_summary
+from uav_explorer.world import worlds_dir
 
 HEADER = ('t,mesh_coverage,cell_coverage,surface_completeness,target_completeness,surface_accuracy,'
           'occupied_voxels,collisions,path_length_m,replans')
@@ -82,7 +83,7 @@ def test_records_are_small_and_give_the_same_table(tmp_path):
 def test_world_file_of_the_package_is_kept_relative_a_users_own_as_is():
     shipped = records.portable({'world_file': '/any/ws/src/uav_explorer/config/worlds/single_target.yaml'})
     assert shipped['world_file'] == os.path.join('config', 'worlds', 'single_target.yaml')
-    assert os.path.isfile(os.path.join(records.PACKAGE_DIR, shipped['world_file']))
+    assert os.path.isfile(os.path.join(worlds_dir(), 'single_target.yaml'))    # a world this package ships
     own = {'world_file': '/data/config/worlds/my_room.yaml'}      # not a world of this package
     assert records.portable(own) == own
 
