@@ -83,7 +83,8 @@ def test_records_are_small_and_give_the_same_table(tmp_path):
 def test_world_file_of_the_package_is_kept_relative_a_users_own_as_is():
     shipped = records.portable({'world_file': '/any/ws/src/uav_explorer/config/worlds/single_target.yaml'})
     assert shipped['world_file'] == os.path.join('config', 'worlds', 'single_target.yaml')
-    assert os.path.isfile(os.path.join(worlds_dir(), 'single_target.yaml'))    # a world this package ships
+    package = os.path.dirname(os.path.dirname(worlds_dir()))
+    assert os.path.isfile(os.path.join(package, shipped['world_file']))     # names a file of the package
     own = {'world_file': '/data/config/worlds/my_room.yaml'}      # not a world of this package
     assert records.portable(own) == own
 
