@@ -38,7 +38,7 @@ import logging
 
 import numpy as np
 
-from uav_explorer import raycast
+from uav_explorer import raycast, raycast_jit
 
 LOG = logging.getLogger(__name__)
 
@@ -169,10 +169,11 @@ class MergedInserter:
         free, occupied = self.scan_sets(origin, hits, clear_ends)
         state = self._state
         for cells, counts in ((free, self._misses), (occupied, self._hits)):
-            new = cells[state[cells] == 0]
-            state[new] = 1
-            self._touched.append(new)
-            counts[cells] += 1  # unique within a scan, so fancy indexing counts right
+            # cells are unique within a scan: new = cells[state[cells] == 0]; state[new] = 1;
+            # counts[cells] += 1 -- in one pass
+            new = np.empty(len(cells), dtype=np.int64)
+            k = raycast_jit.tally(np.asarray(cells, dtype=np.int64), state, counts, new)
+            self._touched.append(new[:k].copy())
         self._scans.append((free, occupied))
         self.pending += 1
         if self.pending >= self.batch:

@@ -24,7 +24,14 @@ import threading
 
 import numpy as np
 
+from uav_explorer import raycast_jit
+
 LOG = logging.getLogger(__name__)
+
+#: True: the two hot loops run as the compiled kernels of :mod:`uav_explorer.raycast_jit`, which give
+#: the same entries in the same order as the numpy code below (kept as their reference and tested
+#: against them); False: numpy only.
+JIT = True
 
 
 class GridSpec:
@@ -127,6 +134,7 @@ class _Scratch(threading.local):
 
     def __init__(self):
         self.slots = np.empty(0, dtype=np.int32)
+        self.mark = np.zeros(0, dtype=np.uint8)
         self.cap = 0
         self._grow(1 << 16)
 
@@ -143,10 +151,17 @@ class _Scratch(threading.local):
         self.dplane = np.empty(n, dtype=np.float64)
         self.coord = np.empty(n, dtype=np.float64)
         self.mask = np.empty(n, dtype=bool)
+        self.uniq = np.empty(n, dtype=np.int64)
 
     def reserve(self, n):
         if n > self.cap:
             self._grow(max(n, 2 * self.cap))
+
+    def marks(self, size):
+        """uint8 scratch of at least ``size`` entries, all zero (the compiled unique_cells keeps it so)."""
+        if self.mark.size < size:
+            self.mark = np.zeros(size, dtype=np.uint8)
+        return self.mark
 
     def table(self, size):
         if self.slots.size < size:
@@ -173,6 +188,11 @@ def unique_cells(lin, size, exclude=None):
         return np.empty(0, dtype=np.int64)
     sc = _SCRATCH
     sc.reserve(lin.size)
+    if JIT:
+        ex = raycast_jit._EMPTY if exclude is None else np.asarray(exclude, dtype=np.int64).reshape(-1)
+        out = sc.uniq[:lin.size]
+        # a copy of the result: callers keep one result while asking for the next
+        return out[:raycast_jit.unique_cells(np.asarray(lin, dtype=np.int64), sc.marks(size), ex, out)].copy()
     slots = sc.table(size)
     ramp = sc.ramp[:lin.size]
     slots[lin] = ramp
@@ -351,7 +371,12 @@ def _ray_cells(uo, du, s, e, shared, spec, extra, tag=None):
     n = int(count.sum()) + du.shape[1] + len(extra)
     sc.reserve(n)
     lin, tags = sc.lin, (sc.tag if tag is not None else None)
-    k = _fill_crossings(uo, du, count, first, spec, lin, tag, tags)
+    if JIT:
+        k = raycast_jit.fill_crossings(uo[:, 0], du, count, first, spec._shape_arr, spec._strides, lin,
+                                       raycast_jit._EMPTY if tag is None else np.asarray(tag, dtype=np.int64),
+                                       raycast_jit._EMPTY if tag is None else tags)
+    else:
+        k = _fill_crossings(uo, du, count, first, spec, lin, tag, tags)
     starts = _first_cells(uo, du, s, shared, spec)
     lin[k:k + len(starts)] = starts
     if tag is not None:

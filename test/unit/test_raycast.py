@@ -181,3 +181,40 @@ def test_unique_cells_with_exclusion():
     assert sorted(raycast.unique_cells(lin, 10).tolist()) == [0, 3, 5, 9]
     assert sorted(raycast.unique_cells(lin, 10, exclude=np.array([3, 7])).tolist()) == [0, 5, 9]
     assert raycast.unique_cells(np.array([], dtype=np.int64), 10).size == 0
+
+
+def _both(fn, *args, **kw):
+    """fn's result with the compiled kernels and with numpy only (raycast.JIT off)."""
+    assert raycast.JIT
+    jit = fn(*args, **kw)
+    raycast.JIT = False
+    try:
+        ref = fn(*args, **kw)
+    finally:
+        raycast.JIT = True
+    return jit, ref
+
+
+@pytest.mark.parametrize('case', range(12))
+def test_compiled_kernels_give_the_numpy_entries_in_the_same_order(case):
+    """The JIT path is a faster way to the same map: the same cells, in the same order (a scan's
+    update order reaches the OctoMap tree), on room-scale scans from inside, outside and on planes."""
+    rng = np.random.default_rng(case)
+    spec = GridSpec([0.0, 0.0, 0.0], 0.05, (200, 200, 100)) if case % 2 else SPEC
+    hi = spec.hi
+    origin = rng.uniform(spec.lo, hi) if case % 3 else np.round(rng.uniform(spec.lo, hi) / spec.res) * spec.res
+    if case == 5:
+        origin = spec.lo - 0.7  # outside the box
+    angles = np.linspace(-2.3562, 2.3562, 1081)
+    tilt = rng.normal(0, 0.3, 1081)
+    r = rng.uniform(0.2, 12.0, 1081)
+    ends = origin + r[:, None] * np.stack([np.cos(angles), np.sin(angles), np.sin(tilt)], axis=1)
+    hits, clear = ends[::2], ends[1::2]
+    for jit, ref in [_both(scan_cells, origin, hits, clear, spec),
+                     _both(traverse, origin, ends, spec, include_end=False),
+                     _both(traverse, origin, ends, spec, include_end=True)]:
+        for a, b in zip(jit if isinstance(jit, tuple) else (jit,), ref if isinstance(ref, tuple) else (ref,)):
+            assert a.dtype == b.dtype and np.array_equal(a, b)
+    lin = rng.integers(0, spec.size, 5000)
+    jit, ref = _both(raycast.unique_cells, lin, spec.size, exclude=lin[:50])
+    assert np.array_equal(jit, ref)
