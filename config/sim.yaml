@@ -1,6 +1,7 @@
 # sim node (pybullet quadrotor + Hokuyo UTM-30LX, as hector_quadrotor). Loaded inside <node>.
 physics_rate: 200.0          # [Hz]
-ray_threads: 0               # rayTestBatch threads (0: all cores); results do not depend on it
+ray_threads: 1               # rayTestBatch threads (0: all cores); results do not depend on it. One:
+                             # on 2 cores the other core maps, and threads only add hand-offs
 state_rate: 100.0            # [Hz] ground_truth/state and /tf
 sync_period: 0.05            # [s] lock-step sync points (a multiple of the scan and state periods)
 world_frame: world

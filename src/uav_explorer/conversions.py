@@ -5,6 +5,7 @@ Stamps travel as integer nanoseconds so the lock-step comparisons are exact.
 """
 import numpy as np
 import rospy
+from rospy.numpy_msg import numpy_msg
 from geometry_msgs.msg import Point, Pose, PoseStamped, Quaternion, Transform, TransformStamped, Vector3
 from nav_msgs.msg import Odometry, Path
 from sensor_msgs.msg import LaserScan, PointCloud2, PointField
@@ -80,6 +81,12 @@ def odometry_position(msg):
 def odometry_yaw(msg):
     q = msg.pose.pose.orientation
     return float(geometry.yaw_of((q.x, q.y, q.z, q.w)))
+
+
+#: LaserScan whose ranges and intensities deserialise straight into float32 numpy arrays
+#: (rospy.numpy_msg), for subscribers: no Python float per beam. (Its serialise calls numpy's removed
+#: ``tostring``, so publishers keep the plain class.)
+NumpyLaserScan = numpy_msg(LaserScan)
 
 
 def laser_scan(ns, frame_id, ranges, angle_min, angle_increment, range_min, range_max, scan_time):

@@ -89,3 +89,17 @@ def test_region_grid_arrays():
     msg.nz = 5
     with pytest.raises(ValueError, match='entries'):
         conversions.region_grid_arrays(msg)
+
+
+def test_scans_read_as_numpy_hold_what_was_published():
+    """laser_to_cloud reads scans as numpy arrays: the ranges it gets are the published float32 ones."""
+    import io
+    ranges = np.array([0.5, np.inf, 29.9, 1e-3], dtype=np.float32)
+    msg = conversions.laser_scan(1500000000, 'laser0_frame', ranges, -2.3562, 0.1, 0.2, 30.0, 0.025)
+    buff = io.BytesIO()
+    msg.serialize(buff)
+    back = conversions.NumpyLaserScan()
+    back.deserialize_numpy(buff.getvalue(), np)
+    assert back.ranges.dtype == np.float32 and np.array_equal(back.ranges, ranges)
+    assert np.array_equal(conversions.scan_ranges(back), ranges.astype(np.float64))
+    assert back.header.stamp == msg.header.stamp and back.angle_increment == np.float32(msg.angle_increment)

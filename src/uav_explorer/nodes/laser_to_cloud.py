@@ -2,7 +2,7 @@
 import numpy as np
 import rospy
 import tf2_ros
-from sensor_msgs.msg import LaserScan, PointCloud2
+from sensor_msgs.msg import PointCloud2
 
 from uav_explorer import conversions, geometry, lidar
 from uav_explorer.nodes.common import Acknowledger, lookup_transform, tf_inputs
@@ -42,7 +42,8 @@ class LaserToCloud:
         self.buffer = tf2_ros.Buffer(cache_time=rospy.Duration(30.0))
         self.listener = tf2_ros.TransformListener(self.buffer)
         self.pub = rospy.Publisher('cloud', PointCloud2, queue_size=None, tcp_nodelay=True)
-        self.sub = rospy.Subscriber('scan', LaserScan, self.on_scan, queue_size=None, tcp_nodelay=True)
+        self.sub = rospy.Subscriber('scan', conversions.NumpyLaserScan, self.on_scan, queue_size=None,
+                                    tcp_nodelay=True)
         self.ack = Acknowledger([self.sub] + tf_inputs(self.listener),
                                 enabled=bool(rospy.get_param('~lockstep', True)))
         self.skipped_scans = 0
