@@ -35,3 +35,21 @@ def run_until_sim_stops(launch, args, timeout=1800):
             proc.wait(20)
         except subprocess.TimeoutExpired:
             os.killpg(proc.pid, 9)
+
+
+def checkout_env(top):
+    """The environment `source TOP/env.sh` gives a clean shell: to run another checkout's nodes (the
+    baseline commit of a benchmark) beside this one's.
+
+    Raises:
+        RuntimeError: TOP has no set-up workspace (run `make setup` there).
+    """
+    clean = {k: os.environ[k] for k in ('HOME', 'LANG', 'TERM', 'OPENBLAS_CORETYPE', 'OPENBLAS_L2_SIZE')
+             if k in os.environ}
+    clean['PATH'] = '/usr/local/bin:/usr/bin:/bin'
+    out = subprocess.run(['bash', '-c', 'source "%s/env.sh" >&2 && env -0' % top], env=clean,
+                         capture_output=True)
+    env = dict(kv.split('=', 1) for kv in out.stdout.decode().split('\0') if '=' in kv)
+    if out.returncode or env.get('UAV_EXPLORER_ROOT') != os.path.abspath(top):
+        raise RuntimeError('%s: no set-up checkout (%s)' % (top, out.stderr.decode().strip() or 'env.sh failed'))
+    return env

@@ -109,7 +109,7 @@ def top_functions(raw_path, n):
     """[(self %, inclusive %, function)] of a py-spy raw (collapsed stacks) file, by self time."""
     own, incl, total = collections.Counter(), collections.Counter(), 0
     try:
-        with open(raw_path) as f:
+        with open(raw_path, errors='replace') as f:
             lines = f.read().splitlines()
     except OSError:
         return []

@@ -3,6 +3,7 @@
 
     python bench/same_results.py [--seeds 1] [--jobs 2]            # against docs/reproduction
     python bench/same_results.py --short 30 [--write]               # against bench/fingerprints.json
+    python bench/same_results.py --existing DIR                     # a sweep already run, against the records
 
 Against the records (default): runs seeds 0 .. N-1 of every world x strategy of the records'
 sweep (570 s each) and compares each trial with its record in ``docs/reproduction``: its
@@ -71,13 +72,18 @@ def against_records(a, out):
     duration = float(sweep['settings']['duration'])
     worlds = sorted(d for d in os.listdir(a.records) if os.path.isdir(os.path.join(a.records, d)))
     strategies = sorted({s for w in worlds for s in os.listdir(os.path.join(a.records, w))})
-    run_sweep(out, worlds, strategies, a.seeds, duration, a.jobs)
+    if a.existing:
+        out = a.existing
+    else:
+        run_sweep(out, worlds, strategies, a.seeds, duration, a.jobs)
     same = total = 0
-    for w in worlds:
-        for s in strategies:
-            for seed in range(a.seeds):
+    for seed in range(a.seeds):
+        for w in worlds:
+            for s in strategies:
                 rec = os.path.join(a.records, w, s, str(seed))
                 new = os.path.join(out, w, s, str(seed))
+                if a.existing and not os.path.exists(os.path.join(new, 'summary.json')):
+                    continue  # not run yet
                 total += 1
                 try:
                     ns = read_object(os.path.join(new, 'summary.json'))
@@ -152,6 +158,8 @@ def main(argv=None):
     ap.add_argument('--short', type=float, default=None, help='[s]: compare short trials with fingerprints.json')
     ap.add_argument('--write', action='store_true', help='with --short: record the fingerprints instead')
     ap.add_argument('--out', default=None, help='keep the trials here (default: a temporary folder)')
+    ap.add_argument('--existing', default=None, help='compare the finished trials of this sweep directory '
+                    '(seeds 0 .. --seeds - 1) instead of running any')
     a = ap.parse_args(argv)
     print(describe())
     out = a.out or tempfile.mkdtemp(prefix='uav_explorer_same_')
