@@ -107,7 +107,22 @@ class ReplayCheck(unittest.TestCase):
         os.close(r)
         number = data.decode().strip()
         self.assertTrue(number.isdigit(), 'Xvfb did not start: ' + xvfb.tail())
+        self.wait_for_client(':' + number, xvfb)
         return ':' + number
+
+    def wait_for_client(self, display, xvfb, timeout=30.0):
+        """Waits until a real X client (ImageMagick's import, one pixel) connects: rviz once failed
+        with "could not connect to display" 0.2 s after -displayfd had answered."""
+        path = os.path.join(self.root, 'probe.png')
+        deadline = time.monotonic() + timeout
+        while True:
+            probe = subprocess.run(['import', '-window', 'root', '-crop', '1x1+0+0', path],
+                                   env=dict(os.environ, DISPLAY=display), capture_output=True, text=True, timeout=30)
+            if probe.returncode == 0:
+                return
+            self.assertLess(time.monotonic(), deadline, 'no X client could connect to %s within %.0f s: %s %s'
+                            % (display, timeout, probe.stderr.strip(), xvfb.tail()))
+            time.sleep(0.2)
 
     def grab(self, display, name):
         path = os.path.join(self.root, name)
