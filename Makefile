@@ -8,7 +8,7 @@ WS := $(TOP)/.ws
 ENV := source $(TOP)/env.sh &&
 ARGS ?=
 
-.PHONY: help setup apt venv build demo test unit rostest run sweep bench clean
+.PHONY: help setup apt venv build demo test unit rostest run sweep bench profile clean
 
 help:
 	@echo "make demo   one full trial, headless (set-up first if needed)"
@@ -16,6 +16,7 @@ help:
 	@echo "make setup  Debian packages, venv, catkin workspace (idempotent)"
 	@echo "make run ARGS='world:=... strategy:=... seed:=... duration:=... out:=...'"
 	@echo "make bench  the benchmarks under bench/"
+	@echo "make profile  where one 570 s trial's CPU goes (per process, py-spy's top functions)"
 
 setup: apt venv build
 
@@ -79,6 +80,9 @@ sweep: setup
 BENCHES := sim_rtf mapping_grid octomap_insert replan trial sweep
 bench: setup
 	@$(ENV) for b in $(BENCHES); do python $(TOP)/bench/$$b.py || exit 1; done
+
+profile: setup
+	@$(ENV) python $(TOP)/bench/profile_trial.py $(ARGS)
 
 clean:
 	rm -rf $(WS)
