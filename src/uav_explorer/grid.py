@@ -31,6 +31,7 @@ import math
 import numpy as np
 
 from uav_explorer import frontier as frontier_mod
+from uav_explorer import raycast, raycast_jit
 from uav_explorer.raycast import GridSpec, scan_cells
 
 LOG = logging.getLogger(__name__)
@@ -162,6 +163,16 @@ class OccupancyGrid:
 
     def _apply(self, free, occupied):
         """Updates the Cells of one scan (disjoint index sets) and the Region tallies."""
+        if self.update == 'logodds' and raycast.JIT:
+            n = len(free) + len(occupied)
+            idx, old, new = np.empty(n, np.int64), np.empty(n, np.uint8), np.empty(n, np.uint8)
+            k = raycast_jit.apply_logodds(
+                np.asarray(free, np.int64), np.asarray(occupied, np.int64), self._logodds, self._state,
+                np.float32(self.l_miss), np.float32(self.l_min), np.float32(self.l_hit), np.float32(self.l_max),
+                np.float32(self.l_occ), np.uint8(FREE), np.uint8(OCCUPIED), idx, old, new)
+            if k:
+                self._tally(idx[:k], old[:k], new[:k])
+            return
         idx = np.concatenate([free, occupied])
         if idx.size == 0:
             return
@@ -187,6 +198,10 @@ class OccupancyGrid:
             return
         idx, old, new = idx[changed], old[changed], new[changed]
         self._state[idx] = new
+        self._tally(idx, old, new)
+
+    def _tally(self, idx, old, new):
+        """Moves the Region tallies of Cells idx from state old to new."""
         region = self._region_of(idx)
         # Few Cells change state per scan once the map settles, so np.add.at stays cheap.
         np.add.at(self._region_occ, region, (new == OCCUPIED).astype(np.int32) - (old == OCCUPIED))

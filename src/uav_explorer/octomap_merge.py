@@ -43,6 +43,7 @@ from uav_explorer import raycast, raycast_jit
 LOG = logging.getLogger(__name__)
 
 _NONE = np.zeros((0, 3))
+_NO_VALUES = np.zeros(0, np.float32)
 
 
 def _points(a):
@@ -197,6 +198,15 @@ class MergedInserter:
         hit_log, miss_log = tree.getProbHitLog(), tree.getProbMissLog()
         vals = self._values
         for counts, other, log in ((m, h, miss_log), (h, m, hit_log)):
+            if raycast.JIT:
+                out, offsets = np.empty(len(touched), np.int64), np.empty(257, np.int64)
+                raycast_jit.pure_groups(touched, counts, other, vals if vals is not None else _NO_VALUES, log < 0,
+                                        self._l_min, self._l_max, out, offsets)
+                for value in np.flatnonzero(np.diff(offsets)):
+                    sel = out[offsets[value]:offsets[value + 1]]
+                    self._update(sel, float(value) * log)
+                    n_updates += len(sel)
+                continue
             pure = (counts > 0) & (other == 0)
             if vals is not None:
                 # A voxel already clamped in the update's direction does not change (octomap itself
@@ -241,10 +251,13 @@ class MergedInserter:
             v = np.where(np.isnan(v), np.float32(0), v) + update
             vals[cells] = np.minimum(np.maximum(v, lo), hi)
 
-        pure = (h == 0) | (m == 0)
-        counts = np.where(h > 0, h, m)[pure].astype(np.float64)
-        log = np.where(h > 0, hit_log, miss_log)[pure]
-        apply(touched[pure], (counts * log).astype(np.float32))  # the same double product as _update
+        if raycast.JIT:
+            raycast_jit.mirror_pure(touched, h, m, vals, hit_log, miss_log, lo, hi)
+        else:
+            pure = (h == 0) | (m == 0)
+            counts = np.where(h > 0, h, m)[pure].astype(np.float64)
+            log = np.where(h > 0, hit_log, miss_log)[pure]
+            apply(touched[pure], (counts * log).astype(np.float32))  # the same double product as _update
         if len(mixed):
             for free, occupied in self._scans:
                 for cells, log in ((occupied, hit_log), (free, miss_log)):

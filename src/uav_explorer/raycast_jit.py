@@ -125,4 +125,104 @@ def tally(cells, state, counts, new):
     return k
 
 
+@numba.njit(cache=True, nogil=True)
+def pure_groups(touched, counts, other, vals, skip_low, l_min, l_max, out, offsets):
+    """The voxels of one update direction of a batch flush, grouped by their count
+    (``octomap_merge.MergedInserter.flush``): voxels with ``counts > 0`` and ``other == 0``, except
+    those the mirror shows already clamped in the update's direction (``vals <= l_min`` when
+    ``skip_low``, else ``vals >= l_max``; NaN is never clamped); then, for each count 1..255 in
+    ascending order, those voxels in the order of ``touched`` -- what numpy's
+    ``cells[k == value] for value in np.unique(k)`` gives.
+
+    Args:
+        touched (np.ndarray): (T,) int64 voxels; counts, other (np.ndarray): (T,) uint8 their tallies.
+        vals (np.ndarray): float32 mirror per voxel, or empty (no skipping).
+        skip_low (bool): the update lowers the value (misses).
+        l_min, l_max (np.float32): the clamping bounds.
+        out (np.ndarray): (T,) int64 output; offsets (np.ndarray): (257,) int64 output: the voxels
+            of count v are ``out[offsets[v]:offsets[v + 1]]``.
+    """
+    keep = np.zeros(touched.shape[0], dtype=np.bool_)
+    bins = np.zeros(257, dtype=np.int64)
+    mirrored = vals.shape[0] > 0
+    for i in range(touched.shape[0]):
+        if counts[i] == 0 or other[i] != 0:
+            continue
+        if mirrored:
+            v = vals[touched[i]]
+            if (v <= l_min) if skip_low else (v >= l_max):
+                continue
+        keep[i] = True
+        bins[counts[i] + 1] += 1
+    for v in range(256):
+        bins[v + 1] += bins[v]
+    offsets[:] = bins
+    for i in range(touched.shape[0]):
+        if keep[i]:
+            out[bins[counts[i]]] = touched[i]
+            bins[counts[i]] += 1
+
+
+@numba.njit(cache=True, nogil=True)
+def mirror_pure(touched, h, m, vals, hit_log, miss_log, lo, hi):
+    """The flush's pure voxels (only hits or only misses in the batch) on the float32 mirror, as
+    ``octomap_merge.MergedInserter._mirror``: value (0 if unknown) + float32(count * log), clamped
+    to [lo, hi], all in float32 as octomap's updateNodeLogOdds."""
+    for i in range(touched.shape[0]):
+        if h[i] != 0 and m[i] != 0:
+            continue
+        if h[i] > 0:
+            u = np.float32(np.float64(h[i]) * hit_log)
+        else:
+            u = np.float32(np.float64(m[i]) * miss_log)
+        c = touched[i]
+        v = vals[c]
+        if np.isnan(v):
+            v = np.float32(0.0)
+        v = v + u
+        vals[c] = min(max(v, lo), hi)
+
+
+@numba.njit(cache=True, nogil=True)
+def apply_logodds(free, occupied, logodds, state, l_miss, l_min, l_hit, l_max, l_occ, free_state, occ_state,
+                  changed, old_out, new_out):
+    """One scan's log-odds update of the Cell grid (``grid.OccupancyGrid._apply``), in float32 as
+    numpy does it: free Cells + l_miss, at least l_min; occupied Cells + l_hit, at most l_max; a
+    Cell's state is ``occ_state`` above l_occ, else ``free_state``. The Cells whose state changed are
+    listed (free ones first, each set in its order) with their old and new states.
+
+    Args:
+        free, occupied (np.ndarray): int64 disjoint, distinct Cell indices.
+        logodds (np.ndarray): float32 per Cell; state (np.ndarray): uint8 per Cell (both updated).
+        l_miss, l_min, l_hit, l_max, l_occ (np.float32): the sensor model.
+        free_state, occ_state (np.uint8): the state codes.
+        changed (np.ndarray): int64 output; old_out, new_out (np.ndarray): uint8 outputs (room for all).
+
+    Returns:
+        int: Cells whose state changed.
+    """
+    k = 0
+    for c in free:
+        v = logodds[c] + l_miss
+        if v < l_min:
+            v = l_min
+        logodds[c] = v
+        new = occ_state if v > l_occ else free_state
+        if state[c] != new:
+            changed[k], old_out[k], new_out[k] = c, state[c], new
+            state[c] = new
+            k += 1
+    for c in occupied:
+        v = logodds[c] + l_hit
+        if v > l_max:
+            v = l_max
+        logodds[c] = v
+        new = occ_state if v > l_occ else free_state
+        if state[c] != new:
+            changed[k], old_out[k], new_out[k] = c, state[c], new
+            state[c] = new
+            k += 1
+    return k
+
+
 _EMPTY = np.empty(0, dtype=np.int64)

@@ -224,3 +224,30 @@ def test_reset_and_parameters():
     g.integrate([0.05, 0.55, 0.55], [[1.55, 0.55, 0.55]], EMPTY)
     assert g.cell_probability()[cell(g, [1.55, 0.55, 0.55])] == pytest.approx(0.8, abs=1e-6)
     assert math.isclose(g.l_hit, math.log(4.0))
+
+
+@pytest.mark.parametrize('threshold', [0.5, 0.6])
+def test_compiled_log_odds_update_is_the_numpy_update(threshold):
+    """raycast.JIT runs the Cell update compiled: the same float32 log-odds, states and Region
+    tallies as numpy's, scan after scan."""
+    from uav_explorer import raycast
+    rng = np.random.default_rng(3)
+    scans = []
+    for _ in range(25):
+        o = rng.uniform([1, 1, 0.5], [9, 9, 3])
+        d = rng.normal(size=(600, 3))
+        d /= np.linalg.norm(d, axis=1, keepdims=True)
+        scans.append((o, o + d * rng.uniform(0.3, 6.0, (600, 1))))
+    grids = []
+    for jit in (True, False):
+        raycast.JIT = jit
+        try:
+            g = OccupancyGrid([0, 0, 0], [10, 10, 4], occupied_threshold=threshold)
+            for o, pts in scans:
+                g.integrate(o, pts[:500], pts[500:])
+        finally:
+            raycast.JIT = True
+        grids.append(g)
+    a, b = grids
+    assert np.array_equal(a._logodds, b._logodds) and np.array_equal(a._state, b._state)
+    assert np.array_equal(a._region_occ, b._region_occ) and np.array_equal(a._region_free, b._region_free)

@@ -223,3 +223,25 @@ def test_the_grid_follows_the_tree_bbx():
     assert tree_grid(octomap.OcTree(RES), lo=[0.01, 0, 0], hi=[1, 1, 1]).shape == (20, 20, 20)
     with pytest.raises(ValueError):
         MergedInserter(octomap.OcTree(RES), batch=0, lo=LO, hi=HI)
+
+
+def test_compiled_flush_writes_the_numpy_flush_map_byte_for_byte(tmp_path):
+    """The compiled batch bookkeeping (raycast.JIT) is the numpy code made fast: the same updates
+    reach the tree in the same order, so the saved .bt files are the same bytes, and the mirrors
+    hold the same float32 values."""
+    from uav_explorer import raycast
+    scans = random_scans(45, seed=5, no_return=0.05)
+    files = []
+    for jit in (True, False):
+        raycast.JIT = jit
+        try:
+            tree, inserter = merged_tree(scans, batch=20)
+            values = inserter._values.copy()
+            path = str(tmp_path / ('jit%d.bt' % jit))
+            assert inserter.save(path)
+        finally:
+            raycast.JIT = True
+        with open(path, 'rb') as f:
+            files.append((f.read(), values))
+    assert files[0][0] == files[1][0]
+    assert np.array_equal(files[0][1], files[1][1], equal_nan=True)
