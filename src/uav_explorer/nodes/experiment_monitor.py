@@ -12,7 +12,7 @@ from nav_msgs.msg import Odometry
 from sensor_msgs.msg import PointCloud2
 
 from uav_explorer import conversions, scoring, trial
-from uav_explorer.msg import Collision, Counter, Coverage, Processed
+from uav_explorer.msg import Collision, Counter, Coverage
 from uav_explorer.nodes.common import Acknowledger, fatal, load_world_or_exit
 from uav_explorer.srv import SaveMap
 
@@ -24,8 +24,8 @@ class ExperimentMonitor:
     """Writes the trial directory (summary.json, coverage.csv, map.bt) and stops the trial.
 
     It is `required` in experiment.launch: when it exits, roslaunch ends every node. At sim time
-    `~duration` (when octomap_server has acknowledged every scan up to it) it asks octomap_server
-    to save map.bt, scores that file against the world's true surfaces, writes the files
+    `~duration` (when occupancy_grid's coverage has reached it) it asks octomap_server to save
+    map.bt once every cloud up to that time is in, scores that file against the world's true surfaces, writes the files
     atomically and exits. A trial that cannot finish (no progress of sim time for
     ~stall_timeout wall seconds, a failed save, Ctrl-C) writes summary.json with status "failed"
     and the reason — never a half file.
@@ -39,7 +39,7 @@ class ExperimentMonitor:
     Subscribed Topics:
         coverage (uav_explorer/Coverage); collisions (uav_explorer/Collision);
         ground_truth/state (nav_msgs/Odometry); octomap_point_cloud_centers (sensor_msgs/PointCloud2);
-        replans (uav_explorer/Counter); processed (uav_explorer/Processed).
+        replans (uav_explorer/Counter).
 
     Services Called:
         octomap_server/save_map (uav_explorer/SaveMap).
@@ -69,7 +69,6 @@ class ExperimentMonitor:
         self.replans = 0
         self.path_length = 0.0
         self.last_pos = None
-        self.octomap_stamp = 0
         self.wall_start = None
         self.last_progress = (0, time.monotonic())
         self.finished = False
@@ -77,8 +76,7 @@ class ExperimentMonitor:
                 rospy.Subscriber('collisions', Collision, self.on_collision, queue_size=None),
                 rospy.Subscriber('ground_truth/state', Odometry, self.on_state, queue_size=None),
                 rospy.Subscriber('octomap_point_cloud_centers', PointCloud2, self.on_centers, queue_size=None),
-                rospy.Subscriber('replans', Counter, self.on_replans, queue_size=None),
-                rospy.Subscriber('processed', Processed, self.on_processed, queue_size=None)]
+                rospy.Subscriber('replans', Counter, self.on_replans, queue_size=None)]
         # Listed in the sim's ~wait_for only so that the sim starts after every subscription here is
         # connected (no early row is lost); unclocked, it never holds the sim back after that.
         Acknowledger(subs, clocked=False)
@@ -114,11 +112,6 @@ class ExperimentMonitor:
         with self.lock:
             self.series['scores'].append((conversions.stamp_ns(msg.header.stamp), s))
 
-    def on_processed(self, msg):
-        if msg.node == 'octomap_server':
-            with self.lock:
-                self.octomap_stamp = max(self.octomap_stamp, conversions.stamp_ns(msg.stamp))
-
     def on_coverage(self, msg):
         ns = conversions.stamp_ns(msg.header.stamp)
         with self.lock:
@@ -130,7 +123,9 @@ class ExperimentMonitor:
         """Waits for the end of the trial (or a stall), then writes the results and exits."""
         while not rospy.is_shutdown():
             with self.lock:
-                done = self.octomap_stamp >= self.end_ns and self.rows and self.rows[-1]['t'] * 1e9 >= self.end_ns
+                # occupancy_grid has covered the whole trial; octomap_server (which may lag) is
+                # waited for by save_map itself
+                done = self.rows and self.rows[-1]['ns'] >= self.end_ns
                 stalled = time.monotonic() - self.last_progress[1] > self.stall_timeout
             if done:
                 self.finish()
@@ -146,7 +141,7 @@ class ExperimentMonitor:
         path = os.path.join(self.out, 'map.bt')
         try:
             rospy.wait_for_service('octomap_server/save_map', 30)
-            resp = rospy.ServiceProxy('octomap_server/save_map', SaveMap)(path)
+            resp = rospy.ServiceProxy('octomap_server/save_map', SaveMap)(path, conversions.to_stamp(self.end_ns))
         except (rospy.ROSException, rospy.ServiceException) as e:
             return self.fail('could not ask octomap_server to save the map: %s' % e)
         if not resp.success:

@@ -51,6 +51,7 @@ class OctomapServer:
             0 = every scan.
         ~insert_batch (int): scans merged per tree update (20); 1 = each scan on its own.
         ~tf_timeout (float): [s] wall time to wait for a cloud's sensor transform (0.5).
+        ~save_timeout (float): [s] wall time ~save_map waits for the clouds it is asked for (120).
         ~lockstep (bool): acknowledge each cloud on `processed` (true).
 
     Subscribed Topics:
@@ -62,8 +63,9 @@ class OctomapServer:
         projected_map (nav_msgs/OccupancyGrid); processed (uav_explorer/Processed).
 
     Services:
-        ~save_map (uav_explorer/SaveMap): write a .bt to `path` (temp file + rename); failure
-            returns success false with the reason, and the map is kept.
+        ~save_map (uav_explorer/SaveMap): write a .bt to `path` (temp file + rename), once every
+            cloud up to `stamp` is in (waiting up to ~save_timeout); failure returns success false
+            with the reason, and the map is kept.
         ~reset (std_srvs/Empty): clear the map.
         ~clear_bbx (uav_explorer/BoundingBoxQuery): set every voxel in the box free.
 
@@ -95,6 +97,9 @@ class OctomapServer:
         self.inserter = self._new_inserter()
         # clouds and services run on different threads; the tree is not thread-safe
         self.lock = threading.RLock()
+        self.handled = threading.Condition(self.lock)  # notified when a cloud has been handled
+        self.handled_ns = -1  # stamp of the newest cloud handled (inserted or skipped)
+        self.save_timeout = float(p('save_timeout', 120.0))
         self.skipped_clouds = 0
         self.nonfinite_points = 0
         self.latch = latch = bool(p('latch', False))
@@ -122,6 +127,9 @@ class OctomapServer:
                 if self.publish_period <= 0 or ns % self.publish_period == 0:
                     self.publish(ns)
         finally:
+            with self.lock:
+                self.handled_ns = max(self.handled_ns, ns)
+                self.handled.notify_all()
             self.ack.ack(ns)
 
     def insert(self, msg):
@@ -201,7 +209,12 @@ class OctomapServer:
         return msg
 
     def on_save(self, req):
+        want = conversions.stamp_ns(req.stamp)
         with self.lock:
+            if not self.handled.wait_for(lambda: self.handled_ns >= want or rospy.is_shutdown(), self.save_timeout):
+                return SaveMapResponse(False, 'not saved: clouds up to %.3f s were asked for, after %.0f s of '
+                                       'wall time only those up to %.3f s have come'
+                                       % (want * 1e-9, self.save_timeout, self.handled_ns * 1e-9))
             return self.save(req)
 
     def save(self, req):
