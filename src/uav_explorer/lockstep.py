@@ -5,7 +5,9 @@ the newest sim-time input it has completely handled. At every sync point t the s
 for every listed node n:
 
 1. n.stamp >= t - lag[n], if n is `clocked` (it reads inputs that come every scan or state, e.g. clouds or
-   ground_truth/state) — it has handled everything up to t;
+   ground_truth/state) — it has handled everything up to t; a node with an ack `period` (the
+   controller, which works only at its control ticks and acknowledges only those) needs to have
+   reached the last multiple of its period at or before t - lag[n];
 2. if n.upstream is set: n.consumed >= ack[n.upstream].produced — it has seen the newest message
    its upstream node published (the plan, say), so a message that raced its sender's ack on another
    connection is never missed;
@@ -25,11 +27,11 @@ the same world, strategy and seed give the same trajectory however fast or loade
 class Ack:
     """One node's newest acknowledgement (stamps in integer nanoseconds)."""
 
-    __slots__ = ('stamp', 'produced', 'upstream', 'consumed', 'commands', 'clocked')
+    __slots__ = ('stamp', 'produced', 'upstream', 'consumed', 'commands', 'clocked', 'period')
 
-    def __init__(self, stamp=0, produced=0, upstream='', consumed=0, commands=0, clocked=True):
+    def __init__(self, stamp=0, produced=0, upstream='', consumed=0, commands=0, clocked=True, period=0):
         self.stamp, self.produced, self.upstream, self.clocked = stamp, produced, upstream, clocked
-        self.consumed, self.commands = consumed, commands
+        self.consumed, self.commands, self.period = consumed, commands, period
 
 
 class Barrier:
@@ -85,7 +87,7 @@ class Barrier:
         for n, a in self.acks.items():
             if a is None:
                 out.append((n, 'not ready'))
-            elif a.clocked and a.stamp < t - self.lag.get(n, 0):
+            elif a.clocked and a.stamp < _due(t - self.lag.get(n, 0), a.period):
                 out.append((n, 'has handled up to %.3f s' % (a.stamp * 1e-9)))
             if a is not None and a.upstream:
                 up = self.acks.get(a.upstream)
@@ -94,3 +96,8 @@ class Barrier:
             if a is not None and commands_received < a.commands:
                 out.append((n, 'sent %d commands, %d arrived' % (a.commands, commands_received)))
         return out
+
+
+def _due(t, period):
+    """The newest stamp a node acknowledging at multiples of period [ns] (0: every input) owes at t."""
+    return t - t % period if period > 0 else t

@@ -52,3 +52,14 @@ def test_a_node_given_lag_may_fall_behind_by_that_much_only():
     b.update('octomap_server', Ack(stamp=1000 * MS))
     assert b.blocking(3000 * MS, 0) == []
     assert b.blocking(3050 * MS, 0)
+
+
+def test_a_node_acknowledging_at_its_ticks_owes_the_last_tick_only():
+    """The controller works only every 100 ms and acknowledges only those states: at a sync point
+    between its ticks the sim waits for the tick before, never for a state it will not ack."""
+    b = Barrier(['controller'])
+    b.update('controller', Ack(stamp=100 * MS, period=100 * MS))
+    assert b.blocking(150 * MS, 0) == []        # owes the 100 ms tick, which it acked
+    assert b.blocking(200 * MS, 0)              # owes the 200 ms tick
+    b.update('controller', Ack(stamp=200 * MS, period=100 * MS))
+    assert b.blocking(200 * MS, 0) == [] and b.blocking(250 * MS, 0) == []

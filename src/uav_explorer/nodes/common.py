@@ -20,13 +20,16 @@ class Acknowledger:
         upstream (str): the lock-stepped node whose output this node consumes ('' if none).
         clocked (bool): its inputs come every scan or state (see uav_explorer.lockstep).
         enabled (bool): False (the ~lockstep param) publishes nothing — the node then runs free.
+        period_ns (int): the node acknowledges only inputs stamped at multiples of this [ns] (0: every
+            input); the sim then waits for the last such stamp before each sync point.
     """
 
-    def __init__(self, inputs, upstream='', clocked=True, enabled=True):
+    def __init__(self, inputs, upstream='', clocked=True, enabled=True, period_ns=0):
         self.name = rospy.get_name().rsplit('/', 1)[-1]
         self.inputs, self.upstream, self.enabled = inputs, upstream, enabled
         self.pub = rospy.Publisher('processed', Processed, queue_size=None, tcp_nodelay=True)
-        self.msg = Processed(node=self.name, upstream=upstream, clocked=clocked)
+        self.msg = Processed(node=self.name, upstream=upstream, clocked=clocked,
+                             period=rospy.Duration(int(period_ns) // 1000000000, int(period_ns) % 1000000000))
         self._started = False
         self._lock = threading.Lock()
         if enabled:

@@ -53,8 +53,9 @@ class ControllerNode:
         self.plan_sub = rospy.Subscriber('plan', Path, self.on_plan, queue_size=None, tcp_nodelay=True)
         self.state_sub = rospy.Subscriber('ground_truth/state', Odometry, self.on_state, queue_size=None,
                                           tcp_nodelay=True)
+        # it works only at control ticks, so it acknowledges only those (a fifth of the states)
         self.ack = Acknowledger([self.plan_sub, self.state_sub], upstream='nbv_planner',
-                                enabled=bool(p('lockstep', True)))
+                                enabled=bool(p('lockstep', True)), period_ns=self.period)
 
     def on_plan(self, msg):
         with self.lock:
@@ -80,7 +81,7 @@ class ControllerNode:
             if self.hold_yaw is None:
                 self.hold_yaw = self.tick[2]
             self.command()
-        self.ack.ack(ns, commands=self.commands)
+            self.ack.ack(ns, commands=self.commands)
 
     def command(self):
         _, pos, yaw = self.tick

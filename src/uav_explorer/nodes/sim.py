@@ -96,7 +96,8 @@ class SimNode:
 
     def on_processed(self, msg):
         ack = lockstep.Ack(conversions.stamp_ns(msg.stamp), conversions.stamp_ns(msg.produced), msg.upstream,
-                           conversions.stamp_ns(msg.consumed), msg.commands, msg.clocked)
+                           conversions.stamp_ns(msg.consumed), msg.commands, msg.clocked,
+                           conversions.stamp_ns(msg.period))
         with self.cond:
             if self.barrier.update(msg.node, ack):
                 self.cond.notify_all()
