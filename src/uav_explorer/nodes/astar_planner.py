@@ -7,6 +7,7 @@ import rospy
 from uav_explorer import astar, conversions
 from uav_explorer.msg import RegionGrid
 from uav_explorer.srv import PlanPath, PlanPathResponse
+from uav_explorer.nodes.common import init_node
 
 
 class AstarPlanner:
@@ -98,6 +99,6 @@ class AstarPlanner:
 
 
 def main():
-    rospy.init_node('astar_planner')
+    init_node('astar_planner')
     AstarPlanner()
     rospy.spin()

@@ -1,4 +1,5 @@
-"""Plumbing the node wrappers share: lock-step acknowledgements, the world parameter, exits."""
+"""Plumbing the node wrappers share: lock-step acknowledgements, the world parameter, exits, logs."""
+import logging
 import sys
 import threading
 import time
@@ -61,6 +62,43 @@ class Acknowledger:
             if commands is not None:
                 m.commands = commands
             self.pub.publish(m)
+
+
+class RosoutHandler(logging.Handler):
+    """Hands the package's log records (``logging.getLogger('uav_explorer...')`` in the ROS-free
+    modules) to rospy, so they reach the screen and /rosout: Debian's python_logging.conf sends
+    plain ``logging`` to the log file only (smach injects rospy's loggers for the same reason)."""
+
+    def emit(self, record):
+        try:
+            text = '%s: %s' % (record.name.rsplit('.', 1)[-1], record.getMessage())
+        except Exception:  # a bad format string must not take the node down
+            self.handleError(record)
+            return
+        if record.levelno >= logging.ERROR:
+            rospy.logerr(text)
+        elif record.levelno >= logging.WARNING:
+            rospy.logwarn(text)
+        elif record.levelno >= logging.INFO:
+            rospy.loginfo(text)
+        else:
+            rospy.logdebug(text)
+
+
+def init_node(name):
+    """rospy.init_node, then the package's logger routed to rospy (INFO and up, see RosoutHandler)."""
+    rospy.init_node(name)
+    route_package_logging()
+
+
+def route_package_logging(level=logging.INFO):
+    """Sends the ``uav_explorer`` logger's records to rospy instead of the root logger (once)."""
+    log = logging.getLogger('uav_explorer')
+    if not any(isinstance(h, RosoutHandler) for h in log.handlers):
+        log.addHandler(RosoutHandler())
+    log.setLevel(level)
+    log.propagate = False  # rospy writes the log file itself: no second copy through the root logger
+    return log
 
 
 def tf_inputs(listener):

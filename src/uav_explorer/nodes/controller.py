@@ -6,7 +6,7 @@ from geometry_msgs.msg import Twist, Vector3
 from nav_msgs.msg import Odometry, Path
 
 from uav_explorer import controller, conversions
-from uav_explorer.nodes.common import Acknowledger
+from uav_explorer.nodes.common import Acknowledger, init_node
 
 
 class ControllerNode:
@@ -96,6 +96,6 @@ class ControllerNode:
 
 
 def main():
-    rospy.init_node('controller')
+    init_node('controller')
     ControllerNode()
     rospy.spin()

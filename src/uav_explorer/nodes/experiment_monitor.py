@@ -13,7 +13,7 @@ from sensor_msgs.msg import PointCloud2
 
 from uav_explorer import conversions, scoring, trial
 from uav_explorer.msg import Collision, Counter, Coverage
-from uav_explorer.nodes.common import Acknowledger, fatal, load_world_or_exit
+from uav_explorer.nodes.common import Acknowledger, fatal, init_node, load_world_or_exit
 from uav_explorer.srv import SaveMap
 
 
@@ -212,5 +212,5 @@ def versions():
 
 
 def main():
-    rospy.init_node('experiment_monitor')
+    init_node('experiment_monitor')
     ExperimentMonitor().run()

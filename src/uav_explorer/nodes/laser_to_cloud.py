@@ -5,7 +5,7 @@ import tf2_ros
 from sensor_msgs.msg import PointCloud2
 
 from uav_explorer import conversions, geometry, lidar
-from uav_explorer.nodes.common import Acknowledger, lookup_transform, tf_inputs
+from uav_explorer.nodes.common import Acknowledger, init_node, lookup_transform, tf_inputs
 
 
 class LaserToCloud:
@@ -72,7 +72,7 @@ class LaserToCloud:
             return self.skip(msg, 'empty or malformed scan')
         try:
             tf = lookup_transform(self.buffer, self.frame_id, msg.header.frame_id, msg.header.stamp, self.tf_timeout)
-        except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException) as e:
+        except tf2_ros.TransformException as e:
             return self.skip(msg, 'no transform %s <- %s at %.3f s: %s' % (
                 self.frame_id, msg.header.frame_id, msg.header.stamp.to_sec(), e))
         hit, no_return, invalid = lidar.classify(ranges, msg.range_min, msg.range_max)
@@ -94,6 +94,6 @@ class LaserToCloud:
 
 
 def main():
-    rospy.init_node('laser_to_cloud')
+    init_node('laser_to_cloud')
     LaserToCloud()
     rospy.spin()

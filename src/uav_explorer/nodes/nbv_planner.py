@@ -7,7 +7,7 @@ from nav_msgs.msg import Path
 
 from uav_explorer import astar, conversions, nbv
 from uav_explorer.msg import Counter, RegionGrid
-from uav_explorer.nodes.common import Acknowledger, fatal, load_world_or_exit, lookup_transform, tf_inputs
+from uav_explorer.nodes.common import Acknowledger, fatal, init_node, load_world_or_exit, lookup_transform, tf_inputs
 from uav_explorer.srv import PlanPath
 
 
@@ -201,6 +201,6 @@ class NbvPlanner:
 
 
 def main():
-    rospy.init_node('nbv_planner')
+    init_node('nbv_planner')
     NbvPlanner()
     rospy.spin()

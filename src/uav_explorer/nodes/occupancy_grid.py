@@ -9,7 +9,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 from uav_explorer import conversions, lidar
 from uav_explorer.grid import OccupancyGrid
 from uav_explorer.msg import Coverage, RegionGrid
-from uav_explorer.nodes.common import Acknowledger, fatal, load_world_or_exit, lookup_transform, tf_inputs
+from uav_explorer.nodes.common import Acknowledger, fatal, init_node, load_world_or_exit, lookup_transform, tf_inputs
 
 COLORS = {'occupied': ColorRGBA(0.2, 0.4, 1.0, 0.15), 'frontier': ColorRGBA(1.0, 0.5, 0.0, 0.8),
           'inflated': ColorRGBA(0.8, 0.1, 0.1, 0.08)}
@@ -158,6 +158,6 @@ class OccupancyGridNode:
 
 
 def main():
-    rospy.init_node('occupancy_grid')
+    init_node('occupancy_grid')
     OccupancyGridNode()
     rospy.spin()

@@ -15,7 +15,7 @@ from std_srvs.srv import Empty, EmptyResponse
 from visualization_msgs.msg import Marker, MarkerArray
 
 from uav_explorer import conversions, geometry, lidar, mapviz, scoring
-from uav_explorer.nodes.common import Acknowledger, load_world_or_exit, lookup_transform, tf_inputs
+from uav_explorer.nodes.common import Acknowledger, init_node, load_world_or_exit, lookup_transform, tf_inputs
 from uav_explorer.octomap_merge import MergedInserter
 from uav_explorer.srv import BoundingBoxQuery, BoundingBoxQueryResponse, SaveMap, SaveMapResponse
 
@@ -269,6 +269,6 @@ class OctomapServer:
 
 
 def main():
-    rospy.init_node('octomap_server')
+    init_node('octomap_server')
     OctomapServer()
     rospy.spin()

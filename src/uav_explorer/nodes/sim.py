@@ -14,7 +14,7 @@ from nav_msgs.msg import Odometry
 
 from uav_explorer import conversions, lidar, lockstep
 from uav_explorer.msg import Collision, Processed
-from uav_explorer.nodes.common import fatal, load_world_or_exit
+from uav_explorer.nodes.common import fatal, init_node, load_world_or_exit
 from uav_explorer.sim.simulator import Simulator
 
 
@@ -200,7 +200,7 @@ class SimNode:
 
 
 def main():
-    rospy.init_node('sim')
+    init_node('sim')
     node = SimNode()
     try:
         node.run()

@@ -136,7 +136,7 @@ class Simulator:
             return []
         self.collisions += 1
         name, point = contacts[0]
-        LOG.warning('collision #%d with %s at t=%.3f s', self.collisions, name, self.time)
+        LOG.info('collision #%d with %s at t=%.3f s', self.collisions, name, self.time)  # the sim node warns
         return [CollisionEvent(self.stamp_ns, name, point, self.collisions)]
 
     def scan_due(self):
