@@ -55,10 +55,11 @@ DEMO_OUT := $(TOP)/results/demo
 demo: setup
 	@echo "demo: one trial (single_target, frontier_random, seed 0, 570 s of sim time), headless"
 	@mkdir -p $(TOP)/results; $(ENV) start=$$(date +%s); roslaunch uav_explorer experiment.launch out:=$(DEMO_OUT) overwrite:=true $(ARGS) \
-	  > $(DEMO_OUT).log 2>&1 || true; \
+	  2>&1 | tee $(DEMO_OUT).log | sed -u -n 's/.*\]: progress: /demo: /p' || true; \
 	  echo "demo: wall time $$(( $$(date +%s) - start )) s (log: $(DEMO_OUT).log)"; \
 	  if [ -f $(DEMO_OUT)/summary.json ]; then cat $(DEMO_OUT)/summary.json; \
 	    echo "demo: files in $(DEMO_OUT): $$(ls $(DEMO_OUT) | tr '\n' ' ')"; \
+	    [ ! -f $(DEMO_OUT)/overview.png ] || echo "demo: a picture of the trial: $(DEMO_OUT)/overview.png"; \
 	    grep -q '"status": "ok"' $(DEMO_OUT)/summary.json; \
 	  else tail -30 $(DEMO_OUT).log; echo "demo: no summary was written"; exit 1; fi
 

@@ -11,17 +11,19 @@ import rospy
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import PointCloud2
 
-from uav_explorer import conversions, scoring, trial
+from uav_explorer import conversions, overview, scoring, trial
 from uav_explorer.msg import Collision, Counter, Coverage
 from uav_explorer.nodes.common import Acknowledger, fatal, init_node, load_world_or_exit
 from uav_explorer.srv import SaveMap
 
 
 SCORES = ('surface_completeness', 'target_completeness', 'surface_accuracy', 'occupied_voxels')
+#: the trail of overview.png keeps every 10th state (10 Hz)
+TRAIL_EVERY = 10
 
 
 class ExperimentMonitor:
-    """Writes the trial directory (summary.json, coverage.csv, map.bt) and stops the trial.
+    """Writes the trial directory (summary.json, coverage.csv, map.bt, overview.png) and stops the trial.
 
     It is `required` in experiment.launch: when it exits, roslaunch ends every node. At sim time
     `~duration` (when occupancy_grid's coverage has reached it) it asks octomap_server to save
@@ -35,6 +37,7 @@ class ExperimentMonitor:
         ~duration (float): [s] sim time (570). ~world, ~strategy, ~seed: recorded in the summary.
         ~tol (float): [m] scoring tolerance (0.10). ~density (float): [1/m²] surface samples (400).
         ~stall_timeout (float): [s] wall time without sim progress before the trial fails (120).
+        ~progress_period (float): [s] of sim time between progress lines on the screen (30; 0: none).
 
     Subscribed Topics:
         coverage (uav_explorer/Coverage); collisions (uav_explorer/Collision);
@@ -69,6 +72,10 @@ class ExperimentMonitor:
         self.replans = 0
         self.path_length = 0.0
         self.last_pos = None
+        self.trail = []  # (3,) positions every TRAIL_EVERY-th state, for overview.png
+        self.states = 0
+        self.progress_period = int(round(float(p('progress_period', 30.0)) * 1e9))
+        self.next_progress = self.progress_period
         self.wall_start = None
         self.last_progress = (0, time.monotonic())
         self.finished = False
@@ -92,6 +99,9 @@ class ExperimentMonitor:
                 self.path_length += float(np.linalg.norm(pos - self.last_pos))
             self.last_pos = pos
             self.series['path_length_m'].append((ns, self.path_length))
+            if self.states % TRAIL_EVERY == 0:
+                self.trail.append(pos)
+            self.states += 1
 
     def on_collision(self, msg):
         with self.lock:
@@ -118,6 +128,20 @@ class ExperimentMonitor:
             self.last_progress = (ns, time.monotonic())
             self.rows.append({'t': ns * 1e-9, 'ns': ns, 'mesh_coverage': msg.mesh_coverage,
                               'cell_coverage': msg.cell_coverage})
+            if self.progress_period > 0 and ns >= self.next_progress:
+                self.next_progress = ns - ns % self.progress_period + self.progress_period
+                self.say_progress(ns, msg.mesh_coverage)
+
+    def say_progress(self, ns, mesh):
+        """One line of progress (call locked): sim time, RTF, coverage, target completeness, ETA."""
+        wall = time.monotonic() - (self.wall_start or time.monotonic())
+        rtf = ns * 1e-9 / wall if wall > 0 else float('nan')
+        scores = self.series['scores'][-1][1] if self.series['scores'] else {}
+        target = scores.get('target_completeness')
+        eta = (self.end_ns - ns) * 1e-9 / rtf if rtf > 0 else float('nan')
+        rospy.loginfo('progress: t=%.0f/%.0f s sim, RTF %.1fx, mesh_coverage %.3f, target_completeness %s, '
+                      'ETA %s', ns * 1e-9, self.duration, rtf, mesh, '-' if target is None else '%.3f' % target,
+                      '%dm%02ds' % divmod(int(round(eta)), 60) if eta == eta else '?')
 
     def run(self):
         """Waits for the end of the trial (or a stall), then writes the results and exits."""
@@ -146,7 +170,8 @@ class ExperimentMonitor:
             return self.fail('could not ask octomap_server to save the map: %s' % e)
         if not resp.success:
             return self.fail('octomap_server could not save the map: %s' % resp.message)
-        final = scoring.score_bt(path, self.world, scorer=self.scorer)
+        centers = scoring.occupied_centers(scoring.read_tree(path))
+        final = self.scorer.score(centers)
         with self.lock:
             rows = self.filled_rows()
             last = rows[-1]
@@ -155,8 +180,20 @@ class ExperimentMonitor:
                            wall_s=wall, rtf=self.duration / max(wall, 1e-9),
                            collision_events=list(self.collision_events))
             metrics.pop('t')
+            trail = np.array(self.trail).reshape(-1, 3)
+        self.write_overview(centers, trail, rows)
         self.write('ok', '', metrics, rows)
         rospy.signal_shutdown('trial complete')
+
+    def write_overview(self, centers, trail, rows):
+        """overview.png: the map from above and the side, trail, targets, curves (a picture only: a
+        failure to draw it is logged, never a failed trial)."""
+        title = '%s, %s, seed %d' % (self.world.name, self.info['strategy'], self.info['seed'])
+        try:
+            png = overview.render(self.world, centers, trail, rows, title)
+            trial.write_atomic(os.path.join(self.out, 'overview.png'), png)
+        except (OSError, ValueError, RuntimeError) as e:
+            rospy.logwarn('experiment_monitor: no overview.png: %s', e)
 
     def fail(self, reason):
         rospy.logerr('experiment_monitor: trial failed: %s', reason)
