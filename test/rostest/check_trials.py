@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """rostest checker: one short trial per strategy writes a valid trial directory — summary.json with
 status ok, coverage.csv with >= 1 row per sim second and rising coverage, a map.bt that Debian's
-octomap-tools read — with zero collisions. Also: an unknown strategy is refused with the list."""
+octomap-tools read, an overview.png that is not blank, progress lines on the screen — with zero
+collisions. Also: an unknown strategy is refused with the list."""
 import csv
 import json
 import os
@@ -9,6 +10,8 @@ import subprocess
 import tempfile
 import unittest
 
+import matplotlib.image
+import numpy as np
 import rospy
 import rostest
 
@@ -50,6 +53,10 @@ class TrialsCheck(unittest.TestCase):
                                        os.path.join(out, 'map.ot')], capture_output=True, text=True, timeout=120)
                 self.assertEqual(info.returncode, 0, info.stdout + info.stderr)
                 self.assertTrue(os.path.getsize(os.path.join(out, 'map.ot')) > 10000)
+                # its picture: a PNG with a map in many colours, not a blank canvas
+                img = matplotlib.image.imread(os.path.join(out, 'overview.png'))[:, :, :3]
+                self.assertGreater(len(np.unique((img * 255).astype(np.uint8).reshape(-1, 3), axis=0)), 50)
+                self.assertIn('progress: t=30/', proc.stdout)  # the progress line of the screen
                 # the same directory again is refused: no result is silently replaced
                 again = run_trial(out, 120, strategy=strategy, duration=duration)
                 self.assertIn('already holds a complete trial', again.stdout + again.stderr)
