@@ -17,23 +17,34 @@ from uav_explorer.world import load_world  # noqa: E402
 SIM_SECONDS = 60
 
 
-def ray_cast_ms():
-    sim = Simulator(load_world('single_target'))
+def step_and_cast_ms():
+    """Medians [ms] of one physics step (flight controller + pybullet) and one scan, on one thread
+    (config/sim.yaml's ray_threads), as the sim node runs them."""
+    sim = Simulator(load_world('single_target'), physics_rate=200.0, ray_threads=1)
     for _ in range(int(2 * sim.physics_rate)):
         sim.command([0, 0, 0.7], 0.3)
         sim.step()
-    times = []
-    for _ in range(200):
-        sim.step()
+    steps, casts = [], []
+    for _ in range(400):
+        sim.command([0.5, 0.2, 0.0], 0.3)
         t0 = time.perf_counter()
+        sim.step()
+        t1 = time.perf_counter()
         sim.scan()
-        times.append(time.perf_counter() - t0)
-    return 1e3 * np.median(times)
+        casts.append(time.perf_counter() - t1)
+        steps.append(t1 - t0)
+    return 1e3 * np.median(steps), 1e3 * np.median(casts), sim.physics_rate, sim.laser['rate']
 
 
 def main():
     print(describe())
-    print('ray cast per 1081-beam scan (one rayTestBatch + noise): median %.2f ms' % ray_cast_ms())
+    step, cast, rate, scans = step_and_cast_ms()
+    print('ray cast per 1081-beam scan (one rayTestBatch + noise): median %.2f ms' % cast)
+    # the sim's own work per sim second, before any message: the most real-time factor it allows
+    per_second = rate * step + scans * cast
+    print('physics step (flight controller + pybullet, %g Hz): median %.3f ms; %g steps + %g scans = %.1f ms '
+          'per sim second: at most %.1fx real time before any message is sent' % (rate, step, rate, scans,
+                                                                                   per_second, 1e3 / per_second))
     _, wall, rtf = run_until_sim_stops('sim.launch', ['duration:=%d' % SIM_SECONDS, 'laser_to_cloud:=false'])
     print('sim alone: %d s sim in %.1f s wall, real-time factor %.1fx (target >= 30x)' % (SIM_SECONDS, wall, rtf))
     _, wall, rtf = run_until_sim_stops('sim.launch', ['duration:=%d' % SIM_SECONDS, 'wait_for:=[laser_to_cloud]'])
