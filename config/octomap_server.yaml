@@ -14,5 +14,8 @@ latch: false
 sensor_frame: laser0_frame
 clear_range: 10.0            # [m] beams without return clear this far when max_range is -1
 publish_period: 1.0          # [s] sim time between map publications (every scan is inserted)
+marker_period: 1.0           # [s] of occupied_cells_vis_array (a multiple of publish_period; mapping.launch's
+                             # arg; experiment.launch sets 30 with record:=true: a full map every second is
+                             # most of a bag), plus one when the map is saved
 insert_batch: 40             # scans merged exactly per tree update (1 = each scan on its own)
 tf_timeout: 5.0

@@ -25,6 +25,8 @@
   </include>
   <include file="$(find uav_explorer)/launch/mapping.launch">
     <arg name="world" value="$(arg world)"/>
+    <!-- a bag holds a full map every 30 s of sim time (and the last), not every second -->
+    <arg name="marker_period" value="$(eval 30.0 if str(arg('record')).lower() in ('true', '1') else 1.0)"/>
   </include>
   <include file="$(find uav_explorer)/launch/planning.launch">
     <arg name="world" value="$(arg world)"/>
@@ -41,8 +43,10 @@
     <param name="overwrite" value="$(arg overwrite)"/>
   </node>
 
+  <!-- Resolved names (rosbag stores a topic as it is given), compressed; no `cloud`: replay.launch
+       rebuilds it from scan and /tf with laser_to_cloud. -->
   <node if="$(arg record)" pkg="rosbag" type="record" name="record" output="log"
-        args="-O $(arg out_dir)/run.bag scan /tf /tf_static cloud ground_truth/state occupied_cells_vis_array
-              region_markers plan coverage collisions"/>
+        args="--lz4 -O $(arg out_dir)/run.bag /scan /tf /tf_static /ground_truth/state /occupied_cells_vis_array
+              /region_markers /plan /coverage /collisions"/>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find uav_explorer)/rviz/experiment.rviz"/>
 </launch>

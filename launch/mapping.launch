@@ -3,10 +3,12 @@
 <launch>
   <arg name="world" default="single_target"/>
   <arg name="rviz" default="false"/>
+  <arg name="marker_period" default="1.0" doc="[s] of sim time between full map markers (occupied_cells_vis_array)"/>
 
   <node pkg="uav_explorer" type="octomap_server" name="octomap_server" output="screen" required="true">
     <rosparam command="load" file="$(find uav_explorer)/config/octomap_server.yaml"/>
     <param name="world" value="$(arg world)"/>  <!-- its bounds become the update box -->
+    <param name="marker_period" value="$(arg marker_period)"/>
     <remap from="cloud_in" to="cloud"/>
   </node>
 

@@ -1,5 +1,6 @@
 <!-- Watch a recorded trial again (a run.bag of experiment.launch record:=true) in rviz: the map,
-     scans, plan, frontiers and the quadrotor's trail, on the bag's clock. No uav_explorer node runs.
+     scans, plan, frontiers and the quadrotor's trail, on the bag's clock. Of uav_explorer's nodes only
+     laser_to_cloud runs (cloud:=true): the bag leaves the cloud out, it is rebuilt from scan and /tf.
      roslaunch uav_explorer replay.launch bag:=results/trial/run.bag rate:=2 -->
 <launch>
   <arg name="bag" doc="the run.bag to play (a relative path means relative to where roslaunch was typed)"/>
@@ -7,6 +8,7 @@
   <arg name="start" default="0" doc="[s] into the bag to start at"/>
   <arg name="delay" default="3" doc="[s] of wall time between advertising and playing, for rviz to subscribe"/>
   <arg name="rviz" default="true"/>
+  <arg name="cloud" default="true" doc="rebuild the cloud (not in the bag) from scan and /tf with laser_to_cloud"/>
   <!-- nodes run in ROS_HOME: a relative `bag` means relative to where roslaunch was typed -->
   <arg name="bag_path" value="$(eval arg('bag') if arg('bag').startswith('/') else env('PWD') + '/' + arg('bag'))"/>
 
@@ -14,5 +16,9 @@
 
   <node pkg="rosbag" type="play" name="play" output="log"
         args="--clock -r $(arg rate) -s $(arg start) -d $(arg delay) $(arg bag_path)"/>
+  <node if="$(arg cloud)" pkg="uav_explorer" type="laser_to_cloud" name="laser_to_cloud" output="log">
+    <rosparam command="load" file="$(find uav_explorer)/config/laser_to_cloud.yaml"/>
+    <param name="lockstep" value="false"/>
+  </node>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find uav_explorer)/rviz/replay.rviz"/>
 </launch>

@@ -160,9 +160,16 @@ class ReplayCheck(unittest.TestCase):
         with rosbag.Bag(bag_path) as bag:
             topics = bag.get_type_and_topic_info().topics
             length = bag.get_end_time() - bag.get_start_time()
-        self.assertIn('occupied_cells_vis_array', topics, 'the bag holds no map: %s' % sorted(topics))
+        # a bag of one's own from before resolved names were recorded has the bare name
+        map_topic = next((t for t in ('/occupied_cells_vis_array', 'occupied_cells_vis_array') if t in topics), None)
+        self.assertIsNotNone(map_topic, 'the bag holds no map: %s' % sorted(topics))
+        if not rospy.get_param('~bag', ''):
+            # as every bag tool shows them: resolved names; no cloud (replay.launch rebuilds it)
+            self.assertEqual([t for t in topics if not t.startswith('/')], [], sorted(topics))
+            self.assertNotIn('/cloud', topics)
+            self.assertIn('/scan', topics)
         rospy.loginfo('check_replay: %s: %.1f s, %d map messages', bag_path, length,
-                      topics['occupied_cells_vis_array'].message_count)
+                      topics[map_topic].message_count)
 
         display = self.start_xvfb()
         gui_env = dict(os.environ, DISPLAY=display)

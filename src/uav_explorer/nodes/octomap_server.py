@@ -47,6 +47,9 @@ class OctomapServer:
         ~bbx_min, ~bbx_max (list of 3 float): [m] only voxels inside are updated; unset, the bounds
             of ~world if that is set (mapping.launch sets it), else unbounded.
         ~clear_range (float): [m] how far a beam without return clears when max_range is -1 (10).
+        ~marker_period (float): [s] of sim time between occupied_cells_vis_array publications, a
+            multiple of publish_period (1.0; experiment.launch sets 30 when it records a bag), and
+            one more when the map is saved, so a bag always ends with the final map.
         ~publish_period (float): [s] of sim time between map publications, at its multiples (1.0);
             0 = every scan.
         ~insert_batch (int): scans merged per tree update (20); 1 = each scan on its own.
@@ -82,6 +85,7 @@ class OctomapServer:
         self.z_range = (float(p('occupancy_min_z', -np.inf)), float(p('occupancy_max_z', np.inf)))
         self.color_factor = float(p('color_factor', 0.8))
         self.publish_period = int(round(float(p('publish_period', 1.0)) * 1e9))
+        self.marker_period = int(round(float(p('marker_period', 1.0)) * 1e9))
         self.tf_timeout = float(p('tf_timeout', 0.5))
         bbx = (p('bbx_min', None), p('bbx_max', None))
         if any(b is None for b in bbx) and rospy.has_param('~world'):
@@ -157,15 +161,17 @@ class OctomapServer:
         """(N, 3) occupied voxel centres at the map resolution (after a flush)."""
         return self.inserter.occupied_centers()  # from the inserter's exact mirror: ms, not a leaf walk
 
-    def publish(self, ns):
+    def publish(self, ns, markers_due=None):
         # As octomap_server: build only what somebody listens to (or what is latched).
         wanted = [self.latch or pub.get_num_connections() > 0
                   for pub in (self.marker_pub, self.centers_pub, self.map_pub)]
+        if markers_due is None:
+            markers_due = self.marker_period <= 0 or ns % self.marker_period == 0
+        wanted[0] = wanted[0] and markers_due
         if not any(wanted):
             return
         centers = self.occupied()
-        zmin, zmax = self.z_range
-        shown = centers[(centers[:, 2] >= zmin) & (centers[:, 2] <= zmax)]
+        shown = self.shown(centers)
         h = conversions.header(ns, self.frame_id)
         if wanted[0]:
             self.marker_pub.publish(self.markers(h, shown))
@@ -173,6 +179,11 @@ class OctomapServer:
             self.centers_pub.publish(conversions.cloud(ns, self.frame_id, centers, np.ones(len(centers), bool)))
         if wanted[2]:
             self.map_pub.publish(self.projected(ns, centers))
+
+    def shown(self, centers):
+        """The voxels drawn and projected: those within occupancy_min_z .. occupancy_max_z."""
+        zmin, zmax = self.z_range
+        return centers[(centers[:, 2] >= zmin) & (centers[:, 2] <= zmax)]
 
     def markers(self, h, shown):
         markers = MarkerArray()
@@ -245,6 +256,9 @@ class OctomapServer:
                 if os.path.exists(f):
                     os.unlink(f)
         rospy.loginfo('octomap_server: map saved to %s (%d leaves)', path, self.tree.getNumLeafNodes())
+        if self.handled_ns >= 0 and (self.latch or self.marker_pub.get_num_connections() > 0):
+            self.marker_pub.publish(self.markers(conversions.header(self.handled_ns, self.frame_id),
+                                                 self.shown(self.occupied())))
         return SaveMapResponse(True, 'saved %s' % path)
 
     def on_reset(self, _req):
