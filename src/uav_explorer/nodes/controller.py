@@ -14,7 +14,10 @@ class ControllerNode:
 
     The command for tick t is computed from ground_truth/state at t and the newest plan; a plan
     that arrives while the sim waits at t (the planner publishes on the grid of t) recomputes the
-    command of t, so the sim always applies the same command whatever the message order.
+    command of t, so the sim always applies the same command whatever the message order. A plan
+    stamped t that comes before the state of t (the state's connection was slower) waits for it:
+    the follower keeps progress along its path, so the tick of t must see the old plan first, as
+    it does when the messages come in their usual order.
 
     ROS Parameters:
         ~rate (float): [Hz] control ticks (20), on state stamps that are multiples of 1/rate.
@@ -44,6 +47,8 @@ class ControllerNode:
         self.path = None
         self.plan_stamp = 0
         self.tick = None       # (stamp, position, yaw) of the newest control tick
+        self.state_ns = -1     # stamp of the newest state handled
+        self.deferred = None   # a plan stamped after state_ns, held until its state has been handled
         self.hold_yaw = None
         self.commands = 0
         # plan and state callbacks run on different threads: one at a time, so the last command
@@ -62,6 +67,9 @@ class ControllerNode:
             self.take_plan(msg)
 
     def take_plan(self, msg):
+        if conversions.stamp_ns(msg.header.stamp) > self.state_ns:
+            self.deferred = msg
+            return
         points = conversions.path_points(msg)
         self.path = controller.densify(points, self.step) if len(points) else None
         self.follower.reset()
@@ -82,6 +90,10 @@ class ControllerNode:
                 self.hold_yaw = self.tick[2]
             self.command()
             self.ack.ack(ns, commands=self.commands)
+        self.state_ns = ns
+        if self.deferred is not None and conversions.stamp_ns(self.deferred.header.stamp) <= ns:
+            plan, self.deferred = self.deferred, None
+            self.take_plan(plan)
 
     def command(self):
         _, pos, yaw = self.tick
