@@ -71,10 +71,15 @@ class MappingCheck(unittest.TestCase):
         bt = os.path.join(folder, 'map.bt')
         rospy.wait_for_service('octomap_server/save_map', 30)
         save = rospy.ServiceProxy('octomap_server/save_map', SaveMap)
-        bad = save(os.path.join(folder, 'no', 'such', 'dir', 'map.bt'))
+        bad = save(path=os.path.join(folder, 'no', 'such', 'dir', 'map.bt'))
         self.assertFalse(bad.success)
         self.assertIn('no such directory', bad.message)
-        self.assertTrue(save(bt).success)
+        # asked for clouds the sim never sends, it waits ~save_timeout (3 s here), then says so
+        late = save(path=os.path.join(folder, 'late.bt'), stamp=rospy.Time(100000))
+        self.assertFalse(late.success)
+        self.assertIn('clouds up to 100000.000 s were asked for', late.message)
+        self.assertFalse(os.path.exists(os.path.join(folder, 'late.bt')))
+        self.assertTrue(save(path=bt, stamp=rospy.Time(15)).success)  # inserted long ago: saved at once
         subprocess.run(['bt2vrml', bt], check=True, capture_output=True, timeout=120)
         wrl = bt + '.wrl'  # bt2vrml writes next to its input
         voxels = vrml_voxels(wrl)
