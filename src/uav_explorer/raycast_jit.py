@@ -201,21 +201,20 @@ def apply_logodds(free, occupied, logodds, state, l_miss, l_min, l_hit, l_max, l
     Returns:
         int: Cells whose state changed.
     """
-    k = 0
-    for c in free:
-        v = logodds[c] + l_miss
-        if v < l_min:
-            v = l_min
-        logodds[c] = v
-        new = occ_state if v > l_occ else free_state
-        if state[c] != new:
-            changed[k], old_out[k], new_out[k] = c, state[c], new
-            state[c] = new
-            k += 1
-    for c in occupied:
-        v = logodds[c] + l_hit
-        if v > l_max:
-            v = l_max
+    k = _update_cells(free, logodds, state, l_miss, l_min, True, l_occ, free_state, occ_state, changed, old_out,
+                      new_out, 0)
+    return _update_cells(occupied, logodds, state, l_hit, l_max, False, l_occ, free_state, occ_state, changed,
+                         old_out, new_out, k)
+
+
+@numba.njit(cache=True, nogil=True)
+def _update_cells(cells, logodds, state, add, bound, lower, l_occ, free_state, occ_state, changed, old_out, new_out,
+                  k):
+    """apply_logodds for one set: + add, kept >= bound (lower) or <= bound; changes listed from k."""
+    for c in cells:
+        v = logodds[c] + add
+        if (v < bound) if lower else (v > bound):
+            v = bound
         logodds[c] = v
         new = occ_state if v > l_occ else free_state
         if state[c] != new:
