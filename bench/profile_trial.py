@@ -14,6 +14,7 @@ inclusive time.
 """
 import argparse
 import collections
+import json
 import os
 import re
 import resource
@@ -129,7 +130,7 @@ def top_functions(raw_path, n):
     return [(100.0 * c / total, 100.0 * incl[fn] / total, fn) for fn, c in own.most_common(n)]
 
 
-def profile(duration, world, strategy, seed, spy, top, launch_env=None, quiet=False):
+def profile(duration, world, strategy, seed, spy, top, launch_env=None):
     """Runs one trial; returns dict(total_cpu, wall, split, peak_rss, rtf, profiles)."""
     out = os.path.join(tempfile.mkdtemp(prefix='uav_explorer_profile_'), 'trial')
     port = free_port()
@@ -162,7 +163,6 @@ def profile(duration, world, strategy, seed, spy, top, launch_env=None, quiet=Fa
     sampler.join()
     for p in spies.values():
         p.wait(60)
-    import json
     try:
         with open(os.path.join(out, 'summary.json')) as f:
             summary = json.load(f)

@@ -108,6 +108,9 @@ class OccupancyGrid:
         self.l_hit, self.l_miss = _logit(hit), _logit(miss)
         self.l_min, self.l_max = _logit(clamp_min), _logit(clamp_max)
         self.l_occ = _logit(occupied_threshold)
+        # the log-odds model as the update computes with it (float32), once
+        self._model32 = tuple(np.float32(v) for v in (self.l_miss, self.l_min, self.l_hit, self.l_max, self.l_occ)) \
+            + (np.uint8(FREE), np.uint8(OCCUPIED))
         self.count_hits, self.count_misses = int(count_hits), int(count_misses)
         self.region_occupied_min = int(region_occupied_min)
         self.region_free_fraction = float(region_free_fraction)
@@ -166,10 +169,8 @@ class OccupancyGrid:
         if self.update == 'logodds' and raycast.JIT:
             n = len(free) + len(occupied)
             idx, old, new = np.empty(n, np.int64), np.empty(n, np.uint8), np.empty(n, np.uint8)
-            k = raycast_jit.apply_logodds(
-                np.asarray(free, np.int64), np.asarray(occupied, np.int64), self._logodds, self._state,
-                np.float32(self.l_miss), np.float32(self.l_min), np.float32(self.l_hit), np.float32(self.l_max),
-                np.float32(self.l_occ), np.uint8(FREE), np.uint8(OCCUPIED), idx, old, new)
+            k = raycast_jit.apply_logodds(np.asarray(free, np.int64), np.asarray(occupied, np.int64), self._logodds,
+                                          self._state, *self._model32, idx, old, new)
             if k:
                 self._tally(idx[:k], old[:k], new[:k])
             return

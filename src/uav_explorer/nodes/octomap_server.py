@@ -161,13 +161,13 @@ class OctomapServer:
         """(N, 3) occupied voxel centres at the map resolution (after a flush)."""
         return self.inserter.occupied_centers()  # from the inserter's exact mirror: ms, not a leaf walk
 
-    def publish(self, ns, markers_due=None):
-        # As octomap_server: build only what somebody listens to (or what is latched).
-        wanted = [self.latch or pub.get_num_connections() > 0
-                  for pub in (self.marker_pub, self.centers_pub, self.map_pub)]
-        if markers_due is None:
-            markers_due = self.marker_period <= 0 or ns % self.marker_period == 0
-        wanted[0] = wanted[0] and markers_due
+    def listened(self, pub):
+        """As octomap_server: build only what somebody listens to (or what is latched)."""
+        return self.latch or pub.get_num_connections() > 0
+
+    def publish(self, ns):
+        wanted = [self.listened(pub) for pub in (self.marker_pub, self.centers_pub, self.map_pub)]
+        wanted[0] = wanted[0] and (self.marker_period <= 0 or ns % self.marker_period == 0)
         if not any(wanted):
             return
         centers = self.occupied()
@@ -256,7 +256,7 @@ class OctomapServer:
                 if os.path.exists(f):
                     os.unlink(f)
         rospy.loginfo('octomap_server: map saved to %s (%d leaves)', path, self.tree.getNumLeafNodes())
-        if self.handled_ns >= 0 and (self.latch or self.marker_pub.get_num_connections() > 0):
+        if self.handled_ns >= 0 and self.listened(self.marker_pub):  # the final map, e.g. for a bag
             self.marker_pub.publish(self.markers(conversions.header(self.handled_ns, self.frame_id),
                                                  self.shown(self.occupied())))
         return SaveMapResponse(True, 'saved %s' % path)
