@@ -28,6 +28,8 @@
   <exec_depend>rosbag</exec_depend>
   <exec_depend>tf2_ros</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <!-- config/, urdf/ and the worlds are found through ROS_PACKAGE_PATH, also in an install space -->
+  <exec_depend>python3-rospkg</exec_depend>
   <exec_depend>octomap</exec_depend>
   <exec_depend>rviz</exec_depend>
   <!-- numpy, scipy, opencv, pybullet, octomap-python, matplotlib come pinned from requirements.txt -->

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Every unit test (pytest, no master) and every rostest (test/rostest/*.test, each on its own
-# master). Ends with one summary line and a non-zero exit if anything failed.
+# master), then the install-space check (test/install_space.sh). Ends with one summary line and a
+# non-zero exit if anything failed.
 # Usage: test/run_all.sh [--rostest-only | --unit-only] [rostest name filter]
 set -u
 cd "$(dirname "$0")/.."
@@ -29,6 +30,17 @@ if [ "$mode" != "--unit-only" ]; then
       tail -40 ".ws/rostest_${name%.test}.log" | sed 's/^/    | /'
     fi
   done
+  if [ -z "$filter" ] || [[ "install_space" == *"$filter"* ]]; then
+    echo "=== install space (catkin_make install, a 30 s trial with only it sourced)"
+    start=$(date +%s)
+    if bash test/install_space.sh > .ws/install_space.log 2>&1; then
+      passed=$((passed + 1)); echo "    passed in $(( $(date +%s) - start )) s: $(tail -1 .ws/install_space.log)"
+    else
+      failed=$((failed + 1)); failures="$failures install_space"
+      echo "    FAILED in $(( $(date +%s) - start )) s; the end of its log (.ws/install_space.log):"
+      tail -40 .ws/install_space.log | sed 's/^/    | /'
+    fi
+  fi
   echo "rostest: $passed passed, $failed failed${failures:+ (}${failures# }${failures:+)}"
 fi
 [ $unit_rc -eq 0 ] && [ $failed -eq 0 ]

@@ -35,7 +35,7 @@ import numpy as np
 import yaml
 from scipy import stats
 
-from uav_explorer import curves
+from uav_explorer import curves, resources
 from uav_explorer.nbv import STRATEGIES
 from uav_explorer.trial import interrupted, no_trials, read_object, summary_paths, write_atomic
 
@@ -43,9 +43,8 @@ LOG = logging.getLogger(__name__)
 
 #: Significance level of the claims' one-sided tests.
 ALPHA = 0.05
-#: The paper file shipped with the package.
-DEFAULT_PAPER = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', 'config',
-                             'paper_table2.yaml')
+#: The paper file shipped with the package, in its config/.
+PAPER_FILE = 'paper_table2.yaml'
 #: summary.json metrics that are fractions 0..1, reported in percent.
 FRACTIONS = ('mesh_coverage', 'cell_coverage', 'surface_completeness', 'target_completeness',
              'surface_accuracy')
@@ -99,10 +98,10 @@ def load_paper(path=None):
         OSError: an explicit path cannot be read. ValueError: the file is not a YAML mapping.
     """
     if path is None:
-        if not os.path.isfile(DEFAULT_PAPER):
-            LOG.warning('no paper file at %s: no paper numbers, no claims', DEFAULT_PAPER)
+        path = resources.config(PAPER_FILE)
+        if not os.path.isfile(path):
+            LOG.warning('no paper file at %s: no paper numbers, no claims', path)
             return {'table2': {}, 'claims': []}
-        path = DEFAULT_PAPER
     with open(path) as f:
         try:
             paper = yaml.safe_load(f)
@@ -495,8 +494,8 @@ def main(argv=None):
     parser = argparse.ArgumentParser(prog='python -m uav_explorer.report',
                                      description='Tables, claims and coverage curves of a sweep directory.')
     parser.add_argument('dir', metavar='DIR', help='the sweep: DIR/<world>/<strategy>/<seed>/summary.json')
-    parser.add_argument('--paper', metavar='FILE', help='paper cells and claims (default: %s)'
-                        % os.path.normpath(DEFAULT_PAPER))
+    parser.add_argument('--paper', metavar='FILE', help="paper cells and claims (default: the package's config/%s)"
+                        % PAPER_FILE)
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.WARNING, format='%(levelname)s %(name)s: %(message)s')
     if not os.path.isdir(args.dir):

@@ -10,7 +10,7 @@ import os
 import numpy as np
 import yaml
 
-from uav_explorer import geometry
+from uav_explorer import geometry, resources
 
 LOG = logging.getLogger(__name__)
 
@@ -119,8 +119,8 @@ class World:
 
 
 def worlds_dir():
-    """str: the package's folder of shipped worlds."""
-    return os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', 'config', 'worlds')
+    """str: the package's folder of shipped worlds (config/worlds, found with rospkg)."""
+    return resources.config('worlds')
 
 
 def world_names():

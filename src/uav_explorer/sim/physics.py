@@ -3,14 +3,14 @@
 ROS-free; the only module (with its siblings in sim/) that imports pybullet.
 """
 import logging
-import os
 
 import numpy as np
 import pybullet
 
+from uav_explorer import resources
+
 LOG = logging.getLogger(__name__)
 
-URDF = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', '..', 'urdf', 'quadrotor.urdf')
 #: base_link height above the floor when resting on the legs [m]
 LEG_HEIGHT = 0.2
 #: collision groups: the world's bodies hit rays; the quadrotor does not see itself
@@ -41,7 +41,7 @@ class PhysicsWorld:
             body = self._static_mesh(surface)
             self.names[body] = surface.name
         start = world.start + np.array([0.0, 0.0, LEG_HEIGHT])
-        self.quad = self.p.loadURDF(os.path.abspath(URDF), start.tolist(), [0, 0, 0, 1],
+        self.quad = self.p.loadURDF(resources.path('urdf', 'quadrotor.urdf'), start.tolist(), [0, 0, 0, 1],
                                     flags=pybullet.URDF_USE_INERTIA_FROM_FILE)
         self.p.changeDynamics(self.quad, -1, linearDamping=0.0, angularDamping=0.0)
         self.p.setCollisionFilterGroupMask(self.quad, -1, QUAD_GROUP, WORLD_GROUP)
