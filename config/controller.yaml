@@ -8,3 +8,4 @@ goal_tolerance: 0.15         # [m]
 yaw_mode: hold               # or travel
 yaw_gain: 1.0
 max_yaw_rate: 1.0
+lockstep: true               # acknowledge control ticks on `processed` for the sim's back-pressure

@@ -1,9 +1,14 @@
-# nbv_planner node. Loaded inside <node>; the strategy and seed come from launch args.
+# nbv_planner node. Loaded inside <node>; planning.launch passes its args for strategy, seed and world.
+strategy: frontier_random
+seed: 0
+world: single_target
 min_distance: 1.5            # [m] frontier distance preference (A* path cost)
 sigma: 1.0                   # [m] frontier_random: Gaussian noise on the scores
 mode: gaussian               # frontier_random: gaussian (the paper's text) or seed_code
 p_random: 0.3                # seed_code mode: probability of a random-walk step
-predefined: {pattern: circle}   # or seed_code (the seed code's 28 waypoints)
+predefined:
+  pattern: circle            # or seed_code (the seed code's 28 waypoints); radius, altitudes, n_points:
+                             # unset, chosen from the world's targets and bounds
 allow_unknown: false
 arrival_tolerance: 0.3       # [m]
 stall_timeout: 8.0           # [s] sim
@@ -12,3 +17,5 @@ takeoff_tolerance: 0.2       # [m]
 base_frame: base_link
 frame_id: world
 tf_timeout: 5.0              # [s] wall
+service_timeout: 30.0        # [s] wall, for plan_path at start
+lockstep: true

@@ -1,4 +1,5 @@
 # occupancy_grid node (the paper's two-level grid). Loaded inside <node>.
+world: single_target         # mapping.launch passes its arg
 cell_resolution: 0.1         # [m]
 region_resolution: 0.5       # [m], the quadrotor's size
 update: logodds              # or: counts (the paper's thresholds)
@@ -15,3 +16,4 @@ marker_period: 1.0           # [s]
 frame_id: world
 sensor_frame: laser0_frame
 tf_timeout: 5.0
+lockstep: true

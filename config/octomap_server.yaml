@@ -10,6 +10,7 @@ sensor_model:
 occupancy_min_z: 0.1         # [m] hide the floor in markers and the projected map
 occupancy_max_z: 5.0
 latch: false
+color_factor: 0.8            # hue range of the height colouring
 # ours
 sensor_frame: laser0_frame
 clear_range: 10.0            # [m] beams without return clear this far when max_range is -1
@@ -19,3 +20,5 @@ marker_period: 1.0           # [s] of occupied_cells_vis_array (a multiple of pu
                              # most of a bag), plus one when the map is saved
 insert_batch: 40             # scans merged exactly per tree update (1 = each scan on its own)
 tf_timeout: 5.0
+save_timeout: 120.0          # [s] wall time ~save_map waits for the clouds up to its stamp
+lockstep: true

@@ -1,4 +1,11 @@
-# sim node (pybullet quadrotor + Hokuyo UTM-30LX, as hector_quadrotor). Loaded inside <node>.
+# sim node (pybullet quadrotor + Hokuyo UTM-30LX, as hector_quadrotor). Loaded inside <node>; these are
+# the only defaults (a key missing on the parameter server is read from here), and a unit test holds this
+# file, the node's PARAMS and the README's parameter table together.
+world: single_target         # sim.launch passes its args for world, seed, gui, real_time_factor, duration
+seed: 0
+gui: false
+real_time_factor: 0.0        # 0: as fast as the pipeline allows; 1: wall-clock pace
+duration: 0.0                # [s] sim time, then the sim stops stepping (0: never)
 physics_rate: 200.0          # [Hz]
 ray_threads: 1               # rayTestBatch threads (0: all cores); results do not depend on it. One:
                              # on 2 cores the other core maps, and threads only add hand-offs
@@ -25,6 +32,8 @@ flight:
   position_gain: 1.5         # [1/s] hover hold after the timeout
   attitude_frequency: 25.0   # [rad/s]
   timeout: 0.5               # [s] without cmd_vel -> hover in place
+wait_for: []                 # lock-step consumers from the start (experiment.launch lists them)
+register_consumers: true     # a node that acknowledges unlisted is waited for from then on
 # Slack for pure consumers (nothing they output feeds the flight): octomap_server's batched tree
 # updates then run on the other core while the sim goes on, at most this far behind.
 lag: {octomap_server: 2.0}   # [s]

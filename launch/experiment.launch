@@ -35,6 +35,7 @@
   </include>
 
   <node pkg="uav_explorer" type="experiment_monitor" name="experiment_monitor" required="true" output="screen">
+    <rosparam command="load" file="$(find uav_explorer)/config/experiment_monitor.yaml"/>
     <param name="world" value="$(arg world)"/>
     <param name="strategy" value="$(arg strategy)"/>
     <param name="seed" value="$(arg seed)"/>

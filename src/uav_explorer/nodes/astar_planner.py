@@ -7,7 +7,15 @@ import rospy
 from uav_explorer import astar, conversions
 from uav_explorer.msg import RegionGrid
 from uav_explorer.srv import PlanPath, PlanPathResponse
-from uav_explorer.nodes.common import init_node
+from uav_explorer.nodes.common import init_node, read_params
+from uav_explorer.params import Param, Spec, positive
+
+
+PARAMS = Spec('astar_planner', [
+    Param('allow_unknown', bool, 'always let paths cross Unknown Regions'),
+    Param('grid_timeout', float, '[s] wall time to wait for the Region grid a request names', positive),
+    Param('frame_id', str, "the paths' frame"),
+])
 
 
 class AstarPlanner:
@@ -18,10 +26,7 @@ class AstarPlanner:
     when the request or ~allow_unknown says so). The start snaps to the nearest passable Region
     (the quadrotor may hover in an inflated one near a wall); the goal does not.
 
-    ROS Parameters:
-        ~allow_unknown (bool): always let paths cross Unknown Regions (false).
-        ~grid_timeout (float): [s] wall time to wait for the grid a request names (2.0).
-        ~frame_id (str): 'world'.
+    ROS Parameters: PARAMS above; the defaults are config/astar_planner.yaml's (README, "Parameters").
 
     Subscribed Topics:
         region_grid (uav_explorer/RegionGrid).
@@ -32,9 +37,10 @@ class AstarPlanner:
     """
 
     def __init__(self):
-        self.allow_unknown = bool(rospy.get_param('~allow_unknown', False))
-        self.timeout = float(rospy.get_param('~grid_timeout', 2.0))
-        self.frame_id = rospy.get_param('~frame_id', 'world')
+        P = read_params(PARAMS)
+        self.allow_unknown = P['allow_unknown']
+        self.timeout = P['grid_timeout']
+        self.frame_id = P['frame_id']
         self.grids = {}
         self.newest = None
         self.cond = threading.Condition()

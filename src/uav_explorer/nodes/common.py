@@ -6,7 +6,7 @@ import time
 
 import rospy
 
-from uav_explorer import conversions, world as world_mod
+from uav_explorer import conversions, params, resources, world as world_mod
 from uav_explorer.msg import Processed
 
 
@@ -107,20 +107,39 @@ def tf_inputs(listener):
     return [listener.tf_sub, listener.tf_static_sub]
 
 
-def load_world_or_exit(param='~world', default='single_target'):
-    """The World named by a parameter; on a bad file, one clear fatal message and exit code 2."""
-    name = rospy.get_param(param, default)
+def load_world_or_exit(name):
+    """The World of a name or path (a node's ~world); on a bad file, one clear fatal message and exit code 2."""
     try:
         return world_mod.load_world(name)
     except world_mod.WorldError as e:
-        fatal('world: %s' % e)
+        fatal('~world: %s' % e)
+
+
+def read_params(spec):
+    """Every parameter of `spec` (uav_explorer.params), from the parameter server or else from
+    config/<node>.yaml, checked; a bad one is one fatal line naming it, and exit code 2.
+
+    Private parameters that no entry of `spec` reads (a typo in a user's YAML) are warned about.
+
+    Returns:
+        dict: parameter name (without '~') -> value.
+    """
+    try:
+        defaults = spec.load_defaults(resources.config(spec.yaml_name))
+        values = spec.read(lambda name: rospy.get_param('~' + name, params.MISSING), defaults)
+    except (params.ParamError, resources.ResourceError) as e:
+        fatal(str(e))
+    ns = rospy.get_name() + '/'
+    unknown = spec.unknown([n[len(ns):] for n in rospy.get_param_names() if n.startswith(ns)])
+    if unknown:
+        rospy.logwarn('%s: ignoring parameters it does not read (a typo?): %s', spec.node,
+                      ', '.join('~' + n for n in unknown))
+    return values
 
 
 def fatal(message, code=2):
-    """Logs a fatal message (also on stderr, which roslaunch shows) and exits the process."""
+    """Logs one fatal line (rospy writes it to stderr, which roslaunch shows, and to /rosout) and exits."""
     rospy.logfatal(message)
-    sys.stderr.write('%s: %s\n' % (rospy.get_name(), message))
-    sys.stderr.flush()
     rospy.signal_shutdown(message)
     sys.exit(code)
 

@@ -6,7 +6,23 @@ from geometry_msgs.msg import Twist, Vector3
 from nav_msgs.msg import Odometry, Path
 
 from uav_explorer import controller, conversions
-from uav_explorer.nodes.common import Acknowledger, init_node
+from uav_explorer.nodes.common import Acknowledger, init_node, read_params
+from uav_explorer.params import Param, Spec, non_negative, one_of, positive
+
+
+PARAMS = Spec('controller', [
+    Param('rate', float, '[Hz] control ticks on sim time (a divisor of the sync rate)', positive),
+    Param('v_max', float, '[m/s] speed limit', positive),
+    Param('lookahead', float, '[m] how far along the path the P-controller aims', non_negative),
+    Param('gain', float, '[1/s] P gain on the distance to the lookahead point', positive),
+    Param('step', float, '[m] path densification', positive),
+    Param('goal_tolerance', float, '[m] the goal counts as reached within this', positive),
+    Param('yaw_mode', str, "'hold' (the yaw at the start) or 'travel' (turn toward the direction of travel)",
+          one_of('hold', 'travel')),
+    Param('yaw_gain', float, '[1/s] P gain on the yaw error', positive),
+    Param('max_yaw_rate', float, '[rad/s] yaw-rate limit', positive),
+    Param('lockstep', bool, "acknowledge on `processed` (false: the node runs free, as in replay)"),
+])
 
 
 class ControllerNode:
@@ -19,13 +35,7 @@ class ControllerNode:
     the follower keeps progress along its path, so the tick of t must see the old plan first, as
     it does when the messages come in their usual order.
 
-    ROS Parameters:
-        ~rate (float): [Hz] control ticks (20), on state stamps that are multiples of 1/rate.
-        ~v_max (float): [m/s] (2.0). ~lookahead (float): [m] (1.0). ~gain (float): [1/s] (1.0).
-        ~step (float): [m] path densification (0.05). ~goal_tolerance (float): [m] (0.15).
-        ~yaw_mode (str): 'hold' (default) or 'travel' (turn toward the direction of travel).
-        ~yaw_gain (float): [1/s] (1.0). ~max_yaw_rate (float): [rad/s] (1.0).
-        ~lockstep (bool): acknowledge on `processed` (true).
+    ROS Parameters: PARAMS above; the defaults are config/controller.yaml's (README, "Parameters").
 
     Subscribed Topics:
         plan (nav_msgs/Path); ground_truth/state (nav_msgs/Odometry).
@@ -35,15 +45,14 @@ class ControllerNode:
     """
 
     def __init__(self):
-        p = lambda name, default: rospy.get_param('~' + name, default)  # noqa: E731
-        self.period = int(round(1e9 / float(p('rate', 20.0))))
-        self.step = float(p('step', 0.05))
-        self.follower = controller.PathFollower(v_max=float(p('v_max', 2.0)), lookahead=float(p('lookahead', 1.0)),
-                                                gain=float(p('gain', 1.0)),
-                                                goal_tolerance=float(p('goal_tolerance', 0.15)))
-        self.yaw_mode = p('yaw_mode', 'hold')
-        self.yaw_gain = float(p('yaw_gain', 1.0))
-        self.max_yaw_rate = float(p('max_yaw_rate', 1.0))
+        P = read_params(PARAMS)
+        self.period = int(round(1e9 / P['rate']))
+        self.step = P['step']
+        self.follower = controller.PathFollower(v_max=P['v_max'], lookahead=P['lookahead'], gain=P['gain'],
+                                                goal_tolerance=P['goal_tolerance'])
+        self.yaw_mode = P['yaw_mode']
+        self.yaw_gain = P['yaw_gain']
+        self.max_yaw_rate = P['max_yaw_rate']
         self.path = None
         self.plan_stamp = 0
         self.tick = None       # (stamp, position, yaw) of the newest control tick
@@ -60,7 +69,7 @@ class ControllerNode:
                                           tcp_nodelay=True)
         # it works only at control ticks, so it acknowledges only those (a fifth of the states)
         self.ack = Acknowledger([self.plan_sub, self.state_sub], upstream='nbv_planner',
-                                enabled=bool(p('lockstep', True)), period_ns=self.period)
+                                enabled=P['lockstep'], period_ns=self.period)
 
     def on_plan(self, msg):
         with self.lock:

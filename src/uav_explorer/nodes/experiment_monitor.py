@@ -13,13 +13,29 @@ from sensor_msgs.msg import PointCloud2
 
 from uav_explorer import conversions, overview, scoring, trial
 from uav_explorer.msg import Collision, Counter, Coverage
-from uav_explorer.nodes.common import Acknowledger, fatal, init_node, load_world_or_exit
+from uav_explorer.nodes.common import Acknowledger, fatal, init_node, load_world_or_exit, read_params
+from uav_explorer.params import Param, Spec, non_negative, positive
 from uav_explorer.srv import SaveMap
 
 
 SCORES = ('surface_completeness', 'target_completeness', 'surface_accuracy', 'occupied_voxels')
 #: the trail of overview.png keeps every 10th state (10 Hz)
 TRAIL_EVERY = 10
+
+
+PARAMS = Spec('experiment_monitor', [
+    Param('out', str, 'the trial directory (relative: to ROS_HOME; experiment.launch makes it absolute)'),
+    Param('overwrite', bool, 'replace a complete trial in ~out'),
+    Param('duration', float, '[s] sim time of the trial', positive),
+    Param('world', str, 'a world name or path: scored against, recorded in the summary'),
+    Param('strategy', str, 'recorded in the summary'),
+    Param('seed', int, 'recorded in the summary', non_negative),
+    Param('tol', float, '[m] scoring tolerance (DESIGN.md section 5)', positive),
+    Param('density', float, '[1/m^2] samples on the true surfaces', positive),
+    Param('stall_timeout', float, '[s] wall time without sim progress before the trial fails', positive),
+    Param('service_timeout', float, '[s] wall time to wait for octomap_server/save_map to appear', positive),
+    Param('progress_period', float, '[s] sim time between progress lines on the screen (0: none)', non_negative),
+])
 
 
 class ExperimentMonitor:
@@ -32,12 +48,7 @@ class ExperimentMonitor:
     ~stall_timeout wall seconds, a failed save, Ctrl-C) writes summary.json with status "failed"
     and the reason — never a half file.
 
-    ROS Parameters:
-        ~out (str): the trial directory. ~overwrite (bool): replace a complete trial (false).
-        ~duration (float): [s] sim time (570). ~world, ~strategy, ~seed: recorded in the summary.
-        ~tol (float): [m] scoring tolerance (0.10). ~density (float): [1/m²] surface samples (400).
-        ~stall_timeout (float): [s] wall time without sim progress before the trial fails (120).
-        ~progress_period (float): [s] of sim time between progress lines on the screen (30; 0: none).
+    ROS Parameters: PARAMS above; the defaults are config/experiment_monitor.yaml's (README, "Parameters").
 
     Subscribed Topics:
         coverage (uav_explorer/Coverage); collisions (uav_explorer/Collision);
@@ -49,19 +60,20 @@ class ExperimentMonitor:
     """
 
     def __init__(self):
-        p = lambda name, default: rospy.get_param('~' + name, default)  # noqa: E731
-        self.world = load_world_or_exit()
-        self.out = os.path.abspath(os.path.expanduser(p('out', 'results/trial')))
-        self.duration = float(p('duration', 570.0))
+        P = read_params(PARAMS)
+        self.world = load_world_or_exit(P['world'])
+        self.out = os.path.abspath(os.path.expanduser(P['out']))
+        self.duration = P['duration']
         self.end_ns = int(round(self.duration * 1e9))
-        self.info = {'world': self.world.name, 'world_file': self.world.path, 'strategy': p('strategy', ''),
-                     'seed': int(p('seed', 0)), 'duration': self.duration, 'versions': versions()}
-        self.stall_timeout = float(p('stall_timeout', 120.0))
+        self.info = {'world': self.world.name, 'world_file': self.world.path, 'strategy': P['strategy'],
+                     'seed': P['seed'], 'duration': self.duration, 'versions': versions()}
+        self.stall_timeout = P['stall_timeout']
+        self.service_timeout = P['service_timeout']
         try:
-            trial.prepare(self.out, bool(p('overwrite', False)))
+            trial.prepare(self.out, P['overwrite'])
         except (trial.TrialExists, OSError) as e:
             fatal('out: %s' % e)
-        self.scorer = scoring.Scorer(self.world, density=float(p('density', 400.0)), tol=float(p('tol', 0.10)))
+        self.scorer = scoring.Scorer(self.world, density=P['density'], tol=P['tol'])
         self.lock = threading.Lock()
         self.rows = []
         self.collisions = 0
@@ -74,7 +86,7 @@ class ExperimentMonitor:
         self.last_pos = None
         self.trail = []  # (3,) positions every TRAIL_EVERY-th state, for overview.png
         self.states = 0
-        self.progress_period = int(round(float(p('progress_period', 30.0)) * 1e9))
+        self.progress_period = int(round(P['progress_period'] * 1e9))
         self.next_progress = self.progress_period
         self.wall_start = None
         self.last_progress = (0, time.monotonic())
@@ -164,7 +176,7 @@ class ExperimentMonitor:
         wall = time.monotonic() - (self.wall_start or time.monotonic())
         path = os.path.join(self.out, 'map.bt')
         try:
-            rospy.wait_for_service('octomap_server/save_map', 30)
+            rospy.wait_for_service('octomap_server/save_map', self.service_timeout)
             resp = rospy.ServiceProxy('octomap_server/save_map', SaveMap)(path, conversions.to_stamp(self.end_ns))
         except (rospy.ROSException, rospy.ServiceException) as e:
             return self.fail('could not ask octomap_server to save the map: %s' % e)

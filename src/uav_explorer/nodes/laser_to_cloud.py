@@ -5,7 +5,16 @@ import tf2_ros
 from sensor_msgs.msg import PointCloud2
 
 from uav_explorer import conversions, geometry, lidar
-from uav_explorer.nodes.common import Acknowledger, init_node, lookup_transform, tf_inputs
+from uav_explorer.nodes.common import Acknowledger, init_node, lookup_transform, read_params, tf_inputs
+from uav_explorer.params import Param, Spec, non_negative
+
+
+PARAMS = Spec('laser_to_cloud', [
+    Param('frame_id', str, "the cloud's frame"),
+    Param('tf_timeout', float, "[s] wall time to wait for a scan's transform before skipping it (counted)",
+          non_negative),
+    Param('lockstep', bool, "acknowledge each scan on `processed` (false: runs free, as in replay.launch)"),
+])
 
 
 class LaserToCloud:
@@ -19,11 +28,7 @@ class LaserToCloud:
     space along it. The sensor origin is the scan frame's origin at the stamp, which consumers
     look up with tf2 as octomap_server does.
 
-    ROS Parameters:
-        ~frame_id (str): the cloud's frame ('world').
-        ~tf_timeout (float): [s] wall time to wait for the transform of a scan (0.5); a scan whose
-            transform never comes is skipped and counted, never a crash.
-        ~lockstep (bool): acknowledge each scan on `processed` for the sim's back-pressure (true).
+    ROS Parameters: PARAMS above; the defaults are config/laser_to_cloud.yaml's (README, "Parameters").
 
     Subscribed Topics:
         scan (sensor_msgs/LaserScan).
@@ -37,15 +42,16 @@ class LaserToCloud:
     """
 
     def __init__(self):
-        self.frame_id = rospy.get_param('~frame_id', 'world')
-        self.tf_timeout = float(rospy.get_param('~tf_timeout', 0.5))
+        P = read_params(PARAMS)
+        self.frame_id = P['frame_id']
+        self.tf_timeout = P['tf_timeout']
         self.buffer = tf2_ros.Buffer(cache_time=rospy.Duration(30.0))
         self.listener = tf2_ros.TransformListener(self.buffer)
         self.pub = rospy.Publisher('cloud', PointCloud2, queue_size=None, tcp_nodelay=True)
         self.sub = rospy.Subscriber('scan', conversions.NumpyLaserScan, self.on_scan, queue_size=None,
                                     tcp_nodelay=True)
         self.ack = Acknowledger([self.sub] + tf_inputs(self.listener),
-                                enabled=bool(rospy.get_param('~lockstep', True)))
+                                enabled=P['lockstep'])
         self.skipped_scans = 0
         self.invalid_beams = 0
         self._directions = {}

@@ -7,8 +7,40 @@ from nav_msgs.msg import Path
 
 from uav_explorer import astar, conversions, nbv
 from uav_explorer.msg import Counter, RegionGrid
-from uav_explorer.nodes.common import Acknowledger, fatal, init_node, load_world_or_exit, lookup_transform, tf_inputs
+from uav_explorer.nodes.common import (Acknowledger, fatal, init_node, load_world_or_exit, lookup_transform,
+                                      read_params, tf_inputs)
+from uav_explorer.params import Param, Spec, at_least, non_negative, one_of, positive, probability
 from uav_explorer.srv import PlanPath
+
+
+PARAMS = Spec('nbv_planner', [
+    Param('strategy', str, 'the next-best-view strategy', one_of(*nbv.STRATEGIES)),
+    Param('seed', int, 'seeds every random choice', non_negative),
+    Param('world', str, 'a world name or path (targets for the predefined circle, takeoff height)'),
+    Param('min_distance', float, '[m] frontier distance preference, by A* path cost (frontier, frontier_random)',
+          non_negative),
+    Param('sigma', float, '[m] Gaussian noise on the frontier scores (frontier_random)', non_negative),
+    Param('mode', str, "frontier_random's 'gaussian' (the paper's text) or 'seed_code' (random steps)",
+          one_of('gaussian', 'seed_code')),
+    Param('p_random', float, "probability of a random-walk step (frontier_random's seed_code mode)",
+          probability),
+    Param('predefined/pattern', str, "'circle' or 'seed_code' (the seed code's 28 waypoints)",
+          one_of('circle', 'seed_code')),
+    Param('predefined/radius', float, '[m] of the circle (unset: chosen from the world)', positive, optional=True),
+    Param('predefined/altitudes', list, '[m] heights of the circle (unset: chosen from the world)', optional=True),
+    Param('predefined/n_points', int, 'waypoints per circle (unset: chosen from the world)', at_least(3),
+          optional=True),
+    Param('allow_unknown', bool, 'paths may cross Unknown Regions'),
+    Param('arrival_tolerance', float, '[m] a goal this near is reached: replan', positive),
+    Param('stall_timeout', float, '[s] sim time without 0.25 m of progress: replan', positive),
+    Param('goal_timeout', float, '[s] sim time on one goal: replan', positive),
+    Param('takeoff_tolerance', float, '[m] takeoff is done this near the takeoff height', positive),
+    Param('base_frame', str, "the quadrotor's body frame"),
+    Param('frame_id', str, 'the map frame'),
+    Param('tf_timeout', float, "[s] wall time to wait for the quadrotor's pose at a grid's stamp", non_negative),
+    Param('service_timeout', float, '[s] wall time to wait for the plan_path service at start', positive),
+    Param('lockstep', bool, 'acknowledge on `processed`'),
+])
 
 
 class NbvPlanner:
@@ -20,21 +52,7 @@ class NbvPlanner:
     remains: a frontier strategy with no reachable frontier falls back to a random-walk goal and
     says so in the log. Randomness comes from ~seed only.
 
-    ROS Parameters:
-        ~strategy (str): predefined, random_walk, frontier or frontier_random ('frontier_random').
-        ~seed (int): seeds every random choice (0).
-        ~world (str): world name or path (targets for the predefined circle, takeoff height).
-        ~min_distance (float): [m] frontier distance preference, by A* path cost (1.5).
-        ~sigma (float): [m] Gaussian noise on frontier scores of frontier_random (1.0).
-        ~mode (str): frontier_random's 'gaussian' (the paper's text) or 'seed_code' (30 % random steps).
-        ~p_random (float): seed_code mode's random-step probability (0.3).
-        ~predefined/pattern (str): 'circle' or 'seed_code' (the seed code's 28 waypoints);
-            ~predefined/{radius, altitudes, n_points}: the circle (unset: chosen from the world).
-        ~allow_unknown (bool): paths may cross Unknown Regions (false).
-        ~arrival_tolerance (float): [m] (0.3). ~stall_timeout (float): [s] sim (8).
-        ~goal_timeout (float): [s] sim (40). ~takeoff_tolerance (float): [m] (0.2).
-        ~base_frame (str): 'base_link'. ~frame_id (str): 'world'. ~tf_timeout (float): [s] 0.5.
-        ~lockstep (bool): acknowledge on `processed` (true).
+    ROS Parameters: PARAMS above; the defaults are config/nbv_planner.yaml's (README, "Parameters").
 
     Subscribed Topics:
         region_grid (uav_explorer/RegionGrid).
@@ -48,36 +66,42 @@ class NbvPlanner:
     """
 
     def __init__(self):
-        p = lambda name, default: rospy.get_param('~' + name, default)  # noqa: E731
-        self.world = load_world_or_exit()
-        self.name = p('strategy', 'frontier_random')
-        self.rng = np.random.default_rng(int(p('seed', 0)))
+        P = read_params(PARAMS)
+        self.world = load_world_or_exit(P['world'])
+        self.name = P['strategy']
+        self.rng = np.random.default_rng(P['seed'])
         params = {}
         if self.name in ('frontier', 'frontier_random'):
-            params['min_distance'] = float(p('min_distance', 1.5))
+            params['min_distance'] = P['min_distance']
         if self.name == 'frontier_random':
-            params.update(sigma=float(p('sigma', 1.0)), mode=p('mode', 'gaussian'), p_random=float(p('p_random', 0.3)))
+            params.update(sigma=P['sigma'], mode=P['mode'], p_random=P['p_random'])
         if self.name == 'predefined':
-            params = self.predefined_params(p('predefined', {}) or {})
+            params = self.predefined_params({k: P['predefined/' + k] for k in ('pattern', 'radius', 'altitudes', 'n_points')
+                                             if P['predefined/' + k] is not None})
         try:
             self.strategy = nbv.make_strategy(self.name, self.rng, **params)
         except ValueError as e:
-            fatal('strategy: %s' % e)
+            fatal('~strategy: %s' % e)
         self.fallback = nbv.RandomWalk(self.rng)
-        self.allow_unknown = bool(p('allow_unknown', False))
-        self.arrival = float(p('arrival_tolerance', 0.3))
-        self.stall_ns = int(float(p('stall_timeout', 8.0)) * 1e9)
-        self.goal_ns = int(float(p('goal_timeout', 40.0)) * 1e9)
-        self.takeoff_tol = float(p('takeoff_tolerance', 0.2))
-        self.base_frame = p('base_frame', 'base_link')
-        self.frame_id = p('frame_id', 'world')
-        self.tf_timeout = float(p('tf_timeout', 0.5))
+        self.allow_unknown = P['allow_unknown']
+        self.arrival = P['arrival_tolerance']
+        self.stall_ns = int(P['stall_timeout'] * 1e9)
+        self.goal_ns = int(P['goal_timeout'] * 1e9)
+        self.takeoff_tol = P['takeoff_tolerance']
+        self.base_frame = P['base_frame']
+        self.frame_id = P['frame_id']
+        self.tf_timeout = P['tf_timeout']
+        self.service_timeout = P['service_timeout']
         self.buffer = tf2_ros.Buffer(cache_time=rospy.Duration(30.0))
         self.listener = tf2_ros.TransformListener(self.buffer)
         self.plan_pub = rospy.Publisher('plan', Path, queue_size=None, latch=True, tcp_nodelay=True)
         self.goal_pub = rospy.Publisher('goal', PoseStamped, queue_size=None, latch=True)
         self.replans_pub = rospy.Publisher('replans', Counter, queue_size=None, latch=True)
-        rospy.wait_for_service('plan_path')
+        try:
+            rospy.wait_for_service('plan_path', self.service_timeout)
+        except rospy.ROSException:
+            fatal("plan_path: no such service after %g s (~service_timeout): is astar_planner running?"
+                  % self.service_timeout)
         self.plan_path = rospy.ServiceProxy('plan_path', PlanPath, persistent=True)
         self.phase = 'takeoff'
         self.goal = None
@@ -89,7 +113,7 @@ class NbvPlanner:
         self.sub = rospy.Subscriber('region_grid', RegionGrid, self.on_grid, queue_size=None,
                                     tcp_nodelay=True)
         self.ack = Acknowledger([self.sub] + tf_inputs(self.listener), upstream='occupancy_grid', clocked=False,
-                                enabled=bool(p('lockstep', True)))
+                                enabled=P['lockstep'])
 
     def predefined_params(self, cfg):
         if cfg.get('pattern') == 'seed_code':
@@ -180,8 +204,14 @@ class NbvPlanner:
             rospy.logwarn_throttle(5.0, 'nbv_planner: no reachable Region at all; hovering')
             return None
         centre = origin + (np.array(goal) + 0.5) * res
-        resp = self.plan_path(start=Point(*pos), goal=Point(*centre), allow_unknown=self.allow_unknown,
-                              grid_stamp=msg.header.stamp)
+        try:
+            resp = self.plan_path(start=Point(*pos), goal=Point(*centre), allow_unknown=self.allow_unknown,
+                                  grid_stamp=msg.header.stamp)
+        except (rospy.ServiceException, rospy.ROSException) as e:
+            # astar_planner died or restarts: no plan for this grid, try again on the next one
+            rospy.logerr_throttle(5.0, 'nbv_planner: plan_path failed: %s' % e)
+            self.plan_path = rospy.ServiceProxy('plan_path', PlanPath, persistent=True)
+            return None
         if not resp.success:
             rospy.logwarn('nbv_planner: no path to %s: %s', np.round(centre, 2).tolist(), resp.message)
             return None

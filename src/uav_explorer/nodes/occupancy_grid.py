@@ -9,13 +9,46 @@ from visualization_msgs.msg import Marker, MarkerArray
 from uav_explorer import conversions, lidar
 from uav_explorer.grid import OccupancyGrid
 from uav_explorer.msg import Coverage, RegionGrid
-from uav_explorer.nodes.common import Acknowledger, fatal, init_node, load_world_or_exit, lookup_transform, tf_inputs
+from uav_explorer.nodes.common import (Acknowledger, fatal, init_node, load_world_or_exit, lookup_transform,
+                                      read_params, tf_inputs)
+from uav_explorer.params import Param, Spec, at_least, between, non_negative, one_of, positive, probability
 
 COLORS = {'occupied': ColorRGBA(0.2, 0.4, 1.0, 0.15), 'frontier': ColorRGBA(1.0, 0.5, 0.0, 0.8),
           'inflated': ColorRGBA(0.8, 0.1, 0.1, 0.08)}
 #: cube edge as a fraction of the Region: frontiers as small cubes at the Region centres, so the map
 #: behind them stays visible
 SCALE = {'occupied': 1.0, 'frontier': 0.3, 'inflated': 1.0}
+
+
+PARAMS = Spec('occupancy_grid', [
+    Param('world', str, "a world name or path; its bounds are the grid's"),
+    Param('cell_resolution', float, '[m] Cell edge', positive),
+    Param('region_resolution', float, '[m] Region edge (the quadrotor\'s size), a multiple of the Cell edge',
+          positive),
+    Param('update', str, "'logodds' (Bayesian) or 'counts' (the paper's thresholds)", one_of('logodds', 'counts')),
+    Param('sensor_model/hit', float, 'P(occupied) of a hit (logodds)', probability),
+    Param('sensor_model/miss', float, 'P(occupied) of a pass (logodds)', probability),
+    Param('sensor_model/min', float, 'clamping minimum (logodds)', probability),
+    Param('sensor_model/max', float, 'clamping maximum (logodds)', probability),
+    Param('occupied_threshold', float, 'a Cell is occupied above this probability', probability),
+    Param('counts/hits', int, 'hits that make a Cell occupied (counts)', at_least(1)),
+    Param('counts/misses', int, 'passes that make a Cell free (counts)', at_least(1)),
+    Param('region/occupied_min', int, 'a Region is Occupied with at least this many occupied Cells', at_least(1)),
+    Param('region/free_fraction', float, '... else Free with at least this fraction of free Cells',
+          between(0.0, 1.0)),
+    Param('frontier_method', str, "'canny' (the paper's, per z-slice with OpenCV) or 'neighbour'",
+          one_of('canny', 'neighbour')),
+    Param('quadrotor_radius', float, '[m] occupied space is inflated by it for planning', non_negative),
+    Param('inflation_margin', float, '[m] tracking-error allowance added to the radius', non_negative),
+    Param('clear_range', float, '[m] how far a beam without return clears', positive),
+    Param('grid_period', float, "[s] sim time between Region grid and coverage messages, a multiple of the sim's "
+          'sync period', positive),
+    Param('marker_period', float, '[s] sim time between region_markers', positive),
+    Param('frame_id', str, 'the map frame'),
+    Param('sensor_frame', str, 'the frame whose origin is the sensor'),
+    Param('tf_timeout', float, "[s] wall time to wait for a cloud's sensor transform", non_negative),
+    Param('lockstep', bool, 'acknowledge each cloud on `processed`'),
+])
 
 
 class OccupancyGridNode:
@@ -25,23 +58,7 @@ class OccupancyGridNode:
     occupied, the Cells on the way free, and beams without return (the cloud's `ret` = 0) free up
     to ~clear_range. Bounds come from the world file.
 
-    ROS Parameters:
-        ~world (str): world name or path; its bounds are the grid's ('single_target').
-        ~cell_resolution (float): [m] (0.1). ~region_resolution (float): [m] (0.5), a multiple of it.
-        ~update (str): 'logodds' (default, Bayesian) or 'counts' (the paper's thresholds).
-        ~sensor_model/{hit, miss, min, max} (float): log-odds update (0.7, 0.4, 0.12, 0.97).
-        ~occupied_threshold (float): a Cell is occupied above this probability (0.5).
-        ~counts/{hits, misses} (int): thresholds of the 'counts' update (1, 1).
-        ~region/{occupied_min (int), free_fraction (float)}: a Region is Occupied with at least
-            occupied_min occupied Cells (2), else Free with at least free_fraction free Cells (0.25).
-        ~frontier_method (str): 'canny' (the paper's, per z-slice with OpenCV) or 'neighbour'.
-        ~quadrotor_radius (float): [m] occupied space is inflated by it for planning (0.25);
-            ~inflation_margin (float): [m] added to it (0.1).
-        ~clear_range (float): [m] how far a beam without return clears (10).
-        ~grid_period (float): [s] sim time between Region grid and coverage messages (0.25), a
-            multiple of the sim's sync period; ~marker_period (float): [s] of the markers (1.0).
-        ~frame_id (str): 'world'. ~sensor_frame (str): 'laser0_frame'. ~tf_timeout (float): [s] 0.5.
-        ~lockstep (bool): acknowledge on `processed` (true).
+    ROS Parameters: PARAMS above; the defaults are config/occupancy_grid.yaml's (README, "Parameters").
 
     Subscribed Topics:
         cloud (sensor_msgs/PointCloud2): from laser_to_cloud.
@@ -57,30 +74,27 @@ class OccupancyGridNode:
     """
 
     def __init__(self):
-        self.world = load_world_or_exit()
-        p = lambda name, default: rospy.get_param('~' + name, default)  # noqa: E731
+        P = read_params(PARAMS)
+        self.world = load_world_or_exit(P['world'])
         try:
             self.grid = OccupancyGrid(
-                self.world.bounds_min, self.world.bounds_max, cell_res=float(p('cell_resolution', 0.1)),
-                region_res=float(p('region_resolution', 0.5)), update=p('update', 'logodds'),
-                hit=float(p('sensor_model/hit', 0.7)), miss=float(p('sensor_model/miss', 0.4)),
-                clamp_min=float(p('sensor_model/min', 0.12)), clamp_max=float(p('sensor_model/max', 0.97)),
-                occupied_threshold=float(p('occupied_threshold', 0.5)), count_hits=int(p('counts/hits', 1)),
-                count_misses=int(p('counts/misses', 1)), region_occupied_min=int(p('region/occupied_min', 2)),
-                region_free_fraction=float(p('region/free_fraction', 0.25)))
-            self.method = p('frontier_method', 'canny')
-            if self.method not in ('canny', 'neighbour'):
-                raise ValueError("~frontier_method must be 'canny' or 'neighbour', got %r" % self.method)
+                self.world.bounds_min, self.world.bounds_max, cell_res=P['cell_resolution'],
+                region_res=P['region_resolution'], update=P['update'], hit=P['sensor_model/hit'],
+                miss=P['sensor_model/miss'], clamp_min=P['sensor_model/min'], clamp_max=P['sensor_model/max'],
+                occupied_threshold=P['occupied_threshold'], count_hits=P['counts/hits'],
+                count_misses=P['counts/misses'], region_occupied_min=P['region/occupied_min'],
+                region_free_fraction=P['region/free_fraction'])
         except (ValueError, TypeError) as e:
             fatal('bad parameter: %s' % e)
-        self.radius = float(p('quadrotor_radius', 0.25))
-        self.margin = float(p('inflation_margin', 0.1))
-        self.clear_range = float(p('clear_range', 10.0))
-        self.grid_period = int(round(float(p('grid_period', 0.25)) * 1e9))
-        self.marker_period = int(round(float(p('marker_period', 1.0)) * 1e9))
-        self.frame_id = p('frame_id', 'world')
-        self.sensor_frame = p('sensor_frame', 'laser0_frame')
-        self.tf_timeout = float(p('tf_timeout', 0.5))
+        self.method = P['frontier_method']
+        self.radius = P['quadrotor_radius']
+        self.margin = P['inflation_margin']
+        self.clear_range = P['clear_range']
+        self.grid_period = int(round(P['grid_period'] * 1e9))
+        self.marker_period = int(round(P['marker_period'] * 1e9))
+        self.frame_id = P['frame_id']
+        self.sensor_frame = P['sensor_frame']
+        self.tf_timeout = P['tf_timeout']
         self.skipped_points = 0
         self.next_markers = 0
         self.buffer = tf2_ros.Buffer(cache_time=rospy.Duration(30.0))
@@ -90,7 +104,7 @@ class OccupancyGridNode:
         self.marker_pub = rospy.Publisher('region_markers', MarkerArray, queue_size=None)
         self.sub = rospy.Subscriber('cloud', PointCloud2, self.on_cloud, queue_size=None,
                                     tcp_nodelay=True)
-        self.ack = Acknowledger([self.sub] + tf_inputs(self.listener), enabled=bool(p('lockstep', True)))
+        self.ack = Acknowledger([self.sub] + tf_inputs(self.listener), enabled=P['lockstep'])
 
     def on_cloud(self, msg):
         ns = conversions.stamp_ns(msg.header.stamp)

@@ -15,11 +15,45 @@ from std_srvs.srv import Empty, EmptyResponse
 from visualization_msgs.msg import Marker, MarkerArray
 
 from uav_explorer import conversions, geometry, lidar, mapviz, scoring
-from uav_explorer.nodes.common import Acknowledger, init_node, load_world_or_exit, lookup_transform, tf_inputs
+from uav_explorer.nodes.common import (Acknowledger, fatal, init_node, load_world_or_exit, lookup_transform,
+                                      read_params, tf_inputs)
+from uav_explorer.params import Param, Spec, between, non_negative, positive, probability, vector3
 from uav_explorer.octomap_merge import MergedInserter
 from uav_explorer.srv import BoundingBoxQuery, BoundingBoxQueryResponse, SaveMap, SaveMapResponse
 
 TREE_DEPTH = 16
+
+
+PARAMS = Spec('octomap_server', [
+    # octomap_server's
+    Param('resolution', float, '[m] voxel edge', positive),
+    Param('frame_id', str, 'the map frame'),
+    Param('sensor_model/max_range', float, '[m] beams are inserted up to here (-1: whole beam)'),
+    Param('sensor_model/hit', float, 'P(occupied) of a hit', probability),
+    Param('sensor_model/miss', float, 'P(occupied) of a pass', probability),
+    Param('sensor_model/min', float, 'clamping minimum', probability),
+    Param('sensor_model/max', float, 'clamping maximum', probability),
+    Param('occupancy_min_z', float, '[m] voxels shown and projected from here (hides the floor)'),
+    Param('occupancy_max_z', float, '[m] ... up to here'),
+    Param('latch', bool, 'latch the map topics'),
+    Param('color_factor', float, 'hue range of the height colouring', positive),
+    # ours
+    Param('sensor_frame', str, 'the frame whose origin is the sensor'),
+    Param('world', str, 'a world name or path whose bounds become the update box (mapping.launch sets it)',
+          optional=True),
+    Param('bbx_min', list, '[m] only voxels inside the box are updated (unset: the bounds of ~world, else '
+          'unbounded)', vector3, optional=True),
+    Param('bbx_max', list, '[m] the other corner of that box', vector3, optional=True),
+    Param('clear_range', float, '[m] how far a beam without return clears when max_range is -1', positive),
+    Param('publish_period', float, '[s] sim time between map publications, at its multiples (0: every scan)',
+          non_negative),
+    Param('marker_period', float, '[s] sim time between occupied_cells_vis_array publications (a multiple of '
+          'publish_period), plus one when the map is saved', positive),
+    Param('insert_batch', int, 'scans merged exactly per tree update (1: each scan on its own)', between(1, 255)),
+    Param('tf_timeout', float, "[s] wall time to wait for a cloud's sensor transform", non_negative),
+    Param('save_timeout', float, '[s] wall time ~save_map waits for the clouds it is asked for', positive),
+    Param('lockstep', bool, 'acknowledge each cloud on `processed`'),
+])
 
 
 class OctomapServer:
@@ -33,29 +67,8 @@ class OctomapServer:
     each scan on its own, at a fraction of the cost; the map is always flushed before it is
     published or saved.
 
-    ROS Parameters (octomap_server's names and defaults, plus ours below the line):
-        ~resolution (float): [m] voxel edge (0.05).
-        ~frame_id (str): the map frame ('world').
-        ~sensor_model/max_range (float): [m] beams are inserted up to here (-1: whole beam).
-        ~sensor_model/hit, ~sensor_model/miss (float): 0.7, 0.4.
-        ~sensor_model/min, ~sensor_model/max (float): clamping 0.12, 0.97.
-        ~occupancy_min_z, ~occupancy_max_z (float): [m] voxels shown and projected (-inf, inf).
-        ~latch (bool): latch the map topics (false).
-        ~color_factor (float): 0.8, hue range of the height colouring.
-        ---
-        ~sensor_frame (str): the frame whose origin is the sensor ('laser0_frame').
-        ~bbx_min, ~bbx_max (list of 3 float): [m] only voxels inside are updated; unset, the bounds
-            of ~world if that is set (mapping.launch sets it), else unbounded.
-        ~clear_range (float): [m] how far a beam without return clears when max_range is -1 (10).
-        ~marker_period (float): [s] of sim time between occupied_cells_vis_array publications, a
-            multiple of publish_period (1.0; experiment.launch sets 30 when it records a bag), and
-            one more when the map is saved, so a bag always ends with the final map.
-        ~publish_period (float): [s] of sim time between map publications, at its multiples (1.0);
-            0 = every scan.
-        ~insert_batch (int): scans merged per tree update (20); 1 = each scan on its own.
-        ~tf_timeout (float): [s] wall time to wait for a cloud's sensor transform (0.5).
-        ~save_timeout (float): [s] wall time ~save_map waits for the clouds it is asked for (120).
-        ~lockstep (bool): acknowledge each cloud on `processed` (true).
+    ROS Parameters: PARAMS above (octomap_server's names first, then ours); the defaults are
+        config/octomap_server.yaml's (README, "Parameters").
 
     Subscribed Topics:
         cloud_in (sensor_msgs/PointCloud2): remapped to laser_to_cloud's `cloud` in mapping.launch.
@@ -76,37 +89,42 @@ class OctomapServer:
     """
 
     def __init__(self):
-        p = lambda name, default: rospy.get_param('~' + name, default)  # noqa: E731
-        self.res = float(p('resolution', 0.05))
-        self.frame_id = p('frame_id', 'world')
-        self.sensor_frame = p('sensor_frame', 'laser0_frame')
-        self.max_range = float(p('sensor_model/max_range', -1.0))
-        self.clear_range = float(p('clear_range', 10.0))
-        self.z_range = (float(p('occupancy_min_z', -np.inf)), float(p('occupancy_max_z', np.inf)))
-        self.color_factor = float(p('color_factor', 0.8))
-        self.publish_period = int(round(float(p('publish_period', 1.0)) * 1e9))
-        self.marker_period = int(round(float(p('marker_period', 1.0)) * 1e9))
-        self.tf_timeout = float(p('tf_timeout', 0.5))
-        bbx = (p('bbx_min', None), p('bbx_max', None))
-        if any(b is None for b in bbx) and rospy.has_param('~world'):
-            w = load_world_or_exit()
+        P = read_params(PARAMS)
+        self.res = P['resolution']
+        self.frame_id = P['frame_id']
+        self.sensor_frame = P['sensor_frame']
+        self.max_range = P['sensor_model/max_range']
+        self.clear_range = P['clear_range']
+        self.z_range = (P['occupancy_min_z'], P['occupancy_max_z'])
+        self.color_factor = P['color_factor']
+        self.publish_period = int(round(P['publish_period'] * 1e9))
+        self.marker_period = int(round(P['marker_period'] * 1e9))
+        if self.publish_period > 0 and self.marker_period % self.publish_period:
+            fatal('~marker_period: must be a multiple of ~publish_period (%g s), got %g s'
+                  % (P['publish_period'], P['marker_period']))
+        self.tf_timeout = P['tf_timeout']
+        bbx = (P['bbx_min'], P['bbx_max'])
+        if (bbx[0] is None) != (bbx[1] is None):
+            fatal('~bbx_min, ~bbx_max: set both or neither')
+        if bbx[0] is None and P['world'] is not None:
+            w = load_world_or_exit(P['world'])
             bbx = (w.bounds_min, w.bounds_max)
-        self.bbx = None if any(b is None for b in bbx) else tuple(np.array(b, dtype=np.float64) for b in bbx)
+        self.bbx = None if bbx[0] is None else tuple(np.array(b, dtype=np.float64) for b in bbx)
         self.tree = octomap.OcTree(self.res)
-        self.tree.setProbHit(float(p('sensor_model/hit', 0.7)))
-        self.tree.setProbMiss(float(p('sensor_model/miss', 0.4)))
-        self.tree.setClampingThresMin(float(p('sensor_model/min', 0.12)))
-        self.tree.setClampingThresMax(float(p('sensor_model/max', 0.97)))
-        self.batch = max(1, int(p('insert_batch', 20)))
+        self.tree.setProbHit(P['sensor_model/hit'])
+        self.tree.setProbMiss(P['sensor_model/miss'])
+        self.tree.setClampingThresMin(P['sensor_model/min'])
+        self.tree.setClampingThresMax(P['sensor_model/max'])
+        self.batch = P['insert_batch']
         self.inserter = self._new_inserter()
         # clouds and services run on different threads; the tree is not thread-safe
         self.lock = threading.RLock()
         self.handled = threading.Condition(self.lock)  # notified when a cloud has been handled
         self.handled_ns = -1  # stamp of the newest cloud handled (inserted or skipped)
-        self.save_timeout = float(p('save_timeout', 120.0))
+        self.save_timeout = P['save_timeout']
         self.skipped_clouds = 0
         self.nonfinite_points = 0
-        self.latch = latch = bool(p('latch', False))
+        self.latch = latch = P['latch']
         self.buffer = tf2_ros.Buffer(cache_time=rospy.Duration(30.0))
         self.listener = tf2_ros.TransformListener(self.buffer)
         self.marker_pub = rospy.Publisher('occupied_cells_vis_array', MarkerArray, queue_size=None, latch=latch)
@@ -117,7 +135,7 @@ class OctomapServer:
         rospy.Service('~save_map', SaveMap, self.on_save)
         rospy.Service('~reset', Empty, self.on_reset)
         rospy.Service('~clear_bbx', BoundingBoxQuery, self.on_clear_bbx)
-        self.ack = Acknowledger([self.sub] + tf_inputs(self.listener), enabled=bool(p('lockstep', True)))
+        self.ack = Acknowledger([self.sub] + tf_inputs(self.listener), enabled=P['lockstep'])
 
     def _new_inserter(self):
         lo, hi = self.bbx if self.bbx is not None else (None, None)

@@ -14,33 +14,52 @@ from nav_msgs.msg import Odometry
 
 from uav_explorer import conversions, lidar, lockstep
 from uav_explorer.msg import Collision, Processed
-from uav_explorer.nodes.common import fatal, init_node, load_world_or_exit
+from uav_explorer.nodes.common import fatal, init_node, load_world_or_exit, read_params
+from uav_explorer.params import Param, Spec, at_least, names, non_negative, positive, seconds_by_name
 from uav_explorer.sim.simulator import Simulator
+
+
+PARAMS = Spec('sim', [
+    Param('world', str, 'a world name in config/worlds or a path to a world YAML'),
+    Param('seed', int, 'seeds the range noise', non_negative),
+    Param('gui', bool, "open pybullet's window"),
+    Param('real_time_factor', float, '0 = as fast as the pipeline allows; 1 = wall-clock pace', non_negative),
+    Param('duration', float, '[s] sim time after which the sim stops stepping (0 = never)', non_negative),
+    Param('physics_rate', float, '[Hz] physics steps; the state and scan rates divide it', positive),
+    Param('ray_threads', int, 'rayTestBatch threads (0: all cores); results do not depend on it', non_negative),
+    Param('state_rate', float, '[Hz] ground_truth/state and /tf', positive),
+    Param('sync_period', float, '[s] between lock-step sync points, a multiple of the scan and state periods',
+          positive),
+    Param('world_frame', str, 'the fixed frame'),
+    Param('base_frame', str, "the quadrotor's body frame"),
+    Param('laser_frame', str, "the LIDAR's frame"),
+    Param('laser/rate', float, '[Hz] scans', positive),
+    Param('laser/beams', int, 'beams per scan', at_least(2)),
+    Param('laser/angle_min', float, '[rad] first beam'),
+    Param('laser/angle_max', float, '[rad] last beam'),
+    Param('laser/range_min', float, '[m] shorter ranges are invalid', non_negative),
+    Param('laser/range_max', float, '[m] no return beyond', positive),
+    Param('laser/noise_stddev', float, '[m] Gaussian range noise, seeded by ~seed', non_negative),
+    Param('flight/max_xy', float, '[m/s] horizontal command limit', positive),
+    Param('flight/max_z', float, '[m/s] vertical command limit', positive),
+    Param('flight/max_yaw_rate', float, '[rad/s] yaw command limit', positive),
+    Param('flight/max_accel', float, '[m/s^2]', positive),
+    Param('flight/max_tilt', float, '[rad]', positive),
+    Param('flight/velocity_gain', float, '[1/s] of the on-board velocity loop', positive),
+    Param('flight/position_gain', float, '[1/s] hover hold after the command timeout', positive),
+    Param('flight/attitude_frequency', float, '[rad/s] of the attitude loop', positive),
+    Param('flight/timeout', float, '[s] without cmd_vel, then hover in place', positive),
+    Param('wait_for', list, 'nodes whose acks on `processed` the sim waits for from the start', names),
+    Param('register_consumers', bool, 'a node that acknowledges without being listed is waited for from then on'),
+    Param('lag', dict, '[s] per node: how far a pure consumer (nothing it outputs feeds the flight) may fall '
+          'behind', seconds_by_name),
+])
 
 
 class SimNode:
     """Steps the simulator on sim time and publishes what hector_quadrotor would.
 
-    ROS Parameters:
-        ~world (str): a world name in config/worlds or a path to a world YAML ('single_target').
-        ~seed (int): seeds the range noise (0).
-        ~gui (bool): open pybullet's window (false).
-        ~real_time_factor (float): 0 = as fast as the pipeline allows (default); 1 = wall-clock pace.
-        ~duration (float): [s] sim time after which the sim stops stepping (0 = never).
-        ~physics_rate (float): [Hz] (200). ~state_rate (float): [Hz] of ground_truth/state (100).
-        ~sync_period (float): [s] between lock-step sync points (0.05); a multiple of the scan and
-            state periods.
-        ~wait_for (list of str): nodes whose acks on `processed` the sim waits for from the start.
-        ~lag (dict): node -> [s] a pure consumer (nothing it outputs feeds the flight) may fall behind
-            ({} = none; config/sim.yaml lets octomap_server lag 2 s, so its batched tree updates
-            run beside the rest instead of stalling it).
-        ~register_consumers (bool): a node that acknowledges without being listed is waited for from
-            then on (true); with neither, the sim runs free.
-        ~world_frame, ~base_frame, ~laser_frame (str): 'world', 'base_link', 'laser0_frame'.
-        ~laser/{rate, beams, angle_min, angle_max, range_min, range_max, noise_stddev}: the Hokuyo
-            UTM-30LX by default (40 Hz, 1081 beams, ±2.3562 rad, 0.2–30 m, σ 0.004 m).
-        ~flight/{max_xy, max_z, max_yaw_rate, max_accel, max_tilt, velocity_gain, position_gain,
-            attitude_frequency, timeout}: the on-board velocity controller (timeout 0.5 s → hover).
+    ROS Parameters: PARAMS above; the defaults are config/sim.yaml's (README, "Parameters").
 
     Subscribed Topics:
         cmd_vel (geometry_msgs/Twist): linear [m/s] in the yaw-aligned frame, angular.z [rad/s].
@@ -54,25 +73,23 @@ class SimNode:
     """
 
     def __init__(self):
-        self.world = load_world_or_exit()
-        p = lambda name, default: rospy.get_param('~' + name, default)  # noqa: E731
-        self.frames = (p('world_frame', 'world'), p('base_frame', 'base_link'), p('laser_frame', 'laser0_frame'))
-        laser = {k: float(p('laser/' + k, v)) for k, v in lidar.UTM30LX.items()}
-        laser['beams'] = int(laser['beams'])
-        flight = {k: float(v) for k, v in (p('flight', {}) or {}).items()}
-        self.rtf = float(p('real_time_factor', 0.0))
-        self.duration = float(p('duration', 0.0))
+        P = read_params(PARAMS)
+        self.world = load_world_or_exit(P['world'])
+        self.frames = (P['world_frame'], P['base_frame'], P['laser_frame'])
+        laser = {k: P['laser/' + k] for k in lidar.UTM30LX}
+        flight = {k[len('flight/'):]: v for k, v in P.items() if k.startswith('flight/')}
+        self.rtf = P['real_time_factor']
+        self.duration = P['duration']
         try:
-            self.sim = Simulator(self.world, seed=int(p('seed', 0)), physics_rate=float(p('physics_rate', 200.0)),
-                                 state_rate=float(p('state_rate', 100.0)), laser=laser, flight=flight,
-                                 gui=bool(p('gui', False)), ray_threads=int(p('ray_threads', 0)))
-            self.sync_every = int(round(float(p('sync_period', 0.05)) * self.sim.physics_rate))
+            self.sim = Simulator(self.world, seed=P['seed'], physics_rate=P['physics_rate'], state_rate=P['state_rate'],
+                                 laser=laser, flight=flight, gui=P['gui'], ray_threads=P['ray_threads'])
+            self.sync_every = int(round(P['sync_period'] * self.sim.physics_rate))
             if self.sync_every < 1 or self.sync_every % self.sim.scan_every or self.sync_every % self.sim.state_every:
                 raise ValueError('~sync_period must be a multiple of the scan and state periods')
         except (ValueError, TypeError) as e:
             fatal('bad parameter: %s' % e)
-        lag = {n: int(round(float(v) * 1e9)) for n, v in (p('lag', {}) or {}).items()}
-        self.barrier = lockstep.Barrier(p('wait_for', []) or [], dynamic=bool(p('register_consumers', True)), lag=lag)
+        lag = {n: int(round(float(v) * 1e9)) for n, v in P['lag'].items()}
+        self.barrier = lockstep.Barrier(P['wait_for'], dynamic=P['register_consumers'], lag=lag)
         self.cond = threading.Condition()
         self.pending = None
         self.commands = 0

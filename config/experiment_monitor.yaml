@@ -1,0 +1,13 @@
+# experiment_monitor node. Loaded inside <node>; experiment.launch passes its args for out, overwrite,
+# duration, world, strategy and seed.
+out: results/trial
+overwrite: false
+duration: 570.0              # [s] sim time (the paper's trials)
+world: single_target
+strategy: frontier_random
+seed: 0
+tol: 0.10                    # [m] scoring tolerance (DESIGN.md section 5)
+density: 400.0               # [1/m^2] samples on the true surfaces
+stall_timeout: 120.0         # [s] wall; generous, a loaded machine must not fail a trial
+service_timeout: 30.0        # [s] wall, for octomap_server/save_map to appear
+progress_period: 30.0        # [s] sim time between progress lines (0: none)

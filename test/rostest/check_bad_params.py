@@ -1,0 +1,59 @@
+#!/usr/bin/env python3
+"""rostest checker: every node, started with one bad parameter, exits non-zero at start with one
+fatal line naming the parameter and the reason — no traceback, nothing half made."""
+import os
+import shutil
+import subprocess
+import tempfile
+import unittest
+
+import rostest
+
+#: node -> (a bad private parameter as `rosrun` takes it, what the fatal line must say)
+CASES = {
+    'sim': ('_seed:=abc', "~seed: expected an integer, got 'abc' (str)"),
+    'laser_to_cloud': ('_tf_timeout:=-1', '~tf_timeout: must be >= 0, got -1.0'),
+    'octomap_server': ('_insert_batch:=300', '~insert_batch: must be between 1 and 255, got 300'),
+    'occupancy_grid': ('_frontier_method:=sobel', "~frontier_method: must be one of 'canny', 'neighbour', got 'sobel'"),
+    'astar_planner': ('_grid_timeout:=0', '~grid_timeout: must be > 0, got 0.0'),
+    'nbv_planner': ('_strategy:=bogus', "~strategy: must be one of 'predefined', 'random_walk'"),
+    'controller': ('_lookahead:=-0.5', '~lookahead: must be >= 0, got -0.5'),
+    'experiment_monitor': ('_duration:=-5', '~duration: must be > 0, got -5.0'),
+}
+
+
+def start(node, *args, timeout=60):
+    return subprocess.run(['rosrun', 'uav_explorer', node, '__name:=bad_' + node] + list(args),
+                          capture_output=True, text=True, timeout=timeout, stdin=subprocess.DEVNULL)
+
+
+class BadParamsCheck(unittest.TestCase):
+    def check(self, node, arg, message):
+        r = start(node, arg)
+        said = r.stdout + r.stderr
+        self.assertNotEqual(r.returncode, 0, '%s %s exited 0:\n%s' % (node, arg, said))
+        self.assertIn(message, r.stderr, '%s %s:\n%s' % (node, arg, said))
+        self.assertNotIn('Traceback', said, '%s %s:\n%s' % (node, arg, said))
+
+    def test_each_node_refuses_a_bad_parameter_by_name(self):
+        for node, (arg, message) in CASES.items():
+            with self.subTest(node=node):
+                self.check(node, arg, message)
+
+    def test_a_world_file_that_does_not_exist_is_named(self):
+        self.check('occupancy_grid', '_world:=/nonexistent/room.yaml', '~world: ')
+
+    def test_a_refused_monitor_makes_no_trial_folder(self):
+        root = tempfile.mkdtemp(prefix='uav_explorer_bad_params_')
+        try:
+            out = os.path.join(root, 'trial')
+            r = start('experiment_monitor', '_out:=%s' % out, '_duration:=0')
+            self.assertNotEqual(r.returncode, 0, r.stderr)
+            self.assertIn('~duration: must be > 0, got 0.0', r.stderr)
+            self.assertFalse(os.path.exists(out), 'a refused trial left %s' % out)
+        finally:
+            shutil.rmtree(root, ignore_errors=True)
+
+
+if __name__ == '__main__':
+    rostest.rosrun('uav_explorer', 'bad_params', BadParamsCheck)
