@@ -22,7 +22,7 @@ from bench.machine import describe  # noqa: E402
 
 from uav_explorer import astar, nbv  # noqa: E402
 
-UNKNOWN, FREE, OCCUPIED = 0, 1, 2
+from uav_explorer.status import FREE, OCCUPIED, UNKNOWN  # noqa: E402
 RES = 0.5
 
 

@@ -32,10 +32,10 @@ import logging
 import cv2
 import numpy as np
 
+from uav_explorer.status import FREE, OCCUPIED, STATUS_MASK, UNKNOWN  # noqa: F401 (re-exported)
+
 LOG = logging.getLogger(__name__)
 
-UNKNOWN, FREE, OCCUPIED = 0, 1, 2
-STATUS_MASK = 3
 #: Upsampling factor for Canny; 3 is the smallest that gives every Region side a private middle pixel.
 CANNY_UPSAMPLE = 3
 #: Canny hysteresis thresholds: any step on a 0/255 image has an L1 Sobel magnitude >= 255.

@@ -33,12 +33,10 @@ import numpy as np
 from uav_explorer import frontier as frontier_mod
 from uav_explorer import raycast, raycast_jit
 from uav_explorer.raycast import GridSpec, scan_cells
+from uav_explorer.status import FREE, FRONTIER, INFLATED, OCCUPIED, STATUS_MASK, UNKNOWN  # noqa: F401
 
 LOG = logging.getLogger(__name__)
 
-UNKNOWN, FREE, OCCUPIED = 0, 1, 2
-STATUS_MASK = 3
-FRONTIER, INFLATED = 4, 8
 
 #: Default planning margin on top of the quadrotor radius [m]. A point obstacle farther than
 #: radius + 0.1 = 0.35 m from two Region centres 0.5 m apart stays >= sqrt(0.35**2 - 0.25**2) =

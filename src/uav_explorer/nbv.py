@@ -16,10 +16,9 @@ import logging
 import numpy as np
 
 from uav_explorer import astar
+from uav_explorer.status import FREE, OCCUPIED, UNKNOWN  # noqa: F401
 
 LOG = logging.getLogger(__name__)
-
-UNKNOWN, FREE, OCCUPIED = 0, 1, 2
 
 #: Strategy names accepted by :func:`make_strategy` (the launch file's ``strategy`` argument).
 STRATEGIES = ('predefined', 'random_walk', 'frontier', 'frontier_random')
@@ -37,8 +36,6 @@ class View:
         current (tuple): (3,) int Region of the quadrotor.
         origin (np.ndarray): (3,) min corner of Region (0, 0, 0) [m].
         res (float): Region edge length [m].
-        targets (np.ndarray or None): (T, 3) world positions of the targets [m], if known.
-        time (float): sim time [s], for logging.
     """
     status: np.ndarray
     frontier: np.ndarray
@@ -47,20 +44,18 @@ class View:
     current: tuple
     origin: np.ndarray
     res: float
-    targets: np.ndarray = None
-    time: float = 0.0
 
 
-def make_view(status, frontier, passable, current, origin, res, allow=None, **extra):
+def make_view(status, frontier, passable, current, origin, res, allow=None):
     """A :class:`View` whose ``costs`` come from :func:`astar.costs_from` at ``current``.
 
     Args are the :class:`View` fields; ``allow`` ((rx, ry, rz) bool or None) are extra traversable
-    Regions as in A*; ``extra`` holds ``targets`` and ``time``. Returns: View.
+    Regions as in A*. Returns: View.
     """
     current = tuple(int(v) for v in current)
     costs = astar.costs_from(passable, current, res, allow=allow)
     return View(status=status, frontier=frontier, passable=passable, costs=costs, current=current,
-                origin=np.asarray(origin, dtype=np.float64), res=float(res), **extra)
+                origin=np.asarray(origin, dtype=np.float64), res=float(res))
 
 
 def _inside(region, shape):
@@ -98,7 +93,6 @@ class Predefined:
             raise ValueError('Predefined needs at least one waypoint')
         self.index = 0
         self.laps = 0
-        self.skipped = []  # (waypoint index, reason), for the node's diagnostics
 
     def _advance(self):
         self.index += 1
@@ -129,7 +123,6 @@ class Predefined:
                 return region
             LOG.info('predefined: skipping waypoint %d %s (Region %s): %s', self.index,
                      np.round(point, 2).tolist(), region, reason)
-            self.skipped.append((self.index, reason))
             self._advance()
         LOG.warning('predefined: no usable waypoint among %d', len(self.waypoints))
         return None

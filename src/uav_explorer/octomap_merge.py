@@ -282,19 +282,6 @@ class MergedInserter:
         self.flush()
         return np.flatnonzero(self._values >= np.float32(self.tree.getOccupancyThresLog()))
 
-    def leaf_values(self, cells):
-        """Mirrored log-odds of voxels (NaN: unknown); pending scans are not included.
-
-        Args:
-            cells (np.ndarray): (K,) linear indices into ``spec``.
-
-        Returns:
-            np.ndarray: (K,) float32.
-        """
-        if self._values is None:
-            raise RuntimeError('MergedInserter: no occupancy mirror (the tree was not empty at the start)')
-        return self._values[cells]
-
     def save(self, path):
         """Flushes and writes the map: ``.ot`` (full log-odds, leaves the tree as it is) or ``.bt``
         (binary; octomap turns the tree into its maximum-likelihood map first, and so does the mirror).

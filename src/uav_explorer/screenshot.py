@@ -5,6 +5,7 @@ height colours, frontiers and the trail are saturated, so "coloured" means far f
 Images are (H, W, 3) uint8 RGB arrays or paths to image files; a region is a pixel box
 (x0, y0, x1, y1) with exclusive ends.
 """
+import matplotlib.colors
 import numpy as np
 
 #: rviz's default "Background Color" (48; 48; 48), as in every config of rviz/.
@@ -56,14 +57,8 @@ def hsv(rgb):
         tuple of np.ndarray: hue in [0, 1) (red 0, green 1/3, blue 2/3; 0 for greys), saturation
         and value in [0, 1], each of shape (...).
     """
-    c = np.asarray(rgb, dtype=np.float64) / 255.0
-    r, g, b = c[..., 0], c[..., 1], c[..., 2]
-    v = c.max(axis=-1)
-    spread = v - c.min(axis=-1)
-    s = np.divide(spread, v, out=np.zeros_like(v), where=v > 0)
-    d = np.where(spread > 0, spread, 1.0)
-    h = np.where(v == r, (g - b) / d, np.where(v == g, 2.0 + (b - r) / d, 4.0 + (r - g) / d))
-    h = np.where(spread > 0, (h / 6.0) % 1.0, 0.0)
+    hsv_ = matplotlib.colors.rgb_to_hsv(np.asarray(rgb, dtype=np.float64) / 255.0)
+    h, s, v = hsv_[..., 0], hsv_[..., 1], hsv_[..., 2]
     return h, s, v
 
 

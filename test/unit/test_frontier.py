@@ -141,3 +141,21 @@ def test_bad_arguments():
     with pytest.raises(ValueError):
         frontiers(np.zeros((2, 2), np.uint8))
     assert frontier.frontiers(s).dtype == bool
+
+
+def test_dilation_equals_scipy_ndimage():
+    """frontier's shifted-OR dilation is bit-identical to scipy.ndimage.binary_dilation (kept
+    because it is ~3x faster on the Region grid, bench/library_swaps.py)."""
+    from scipy import ndimage
+    from uav_explorer.frontier import _dilate
+    rng = np.random.default_rng(3)
+    for shape in ((20, 20, 10), (1, 4, 3), (5, 1, 1), (2, 2, 2)):
+        for _ in range(20):
+            m = rng.random(shape) < 0.2
+            assert np.array_equal(_dilate(m, (0, 1, 2), diagonal=False),
+                                  ndimage.binary_dilation(m, structure=ndimage.generate_binary_structure(3, 1)))
+            assert np.array_equal(_dilate(m, (0, 1, 2), diagonal=True),
+                                  ndimage.binary_dilation(m, structure=np.ones((3, 3, 3), bool)))
+            st = np.zeros((3, 3, 3), bool)
+            st[:, :, 1] = True
+            assert np.array_equal(_dilate(m, (0, 1), diagonal=True), ndimage.binary_dilation(m, structure=st))

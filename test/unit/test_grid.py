@@ -251,3 +251,11 @@ def test_compiled_log_odds_update_is_the_numpy_update(threshold):
     a, b = grids
     assert np.array_equal(a._logodds, b._logodds) and np.array_equal(a._state, b._state)
     assert np.array_equal(a._region_occ, b._region_occ) and np.array_equal(a._region_free, b._region_free)
+
+
+def test_status_constants_match_the_message():
+    from uav_explorer import status
+    from uav_explorer.msg import RegionGrid
+    assert (status.UNKNOWN, status.FREE, status.OCCUPIED, status.STATUS_MASK, status.FRONTIER, status.INFLATED) == \
+        (RegionGrid.UNKNOWN, RegionGrid.FREE, RegionGrid.OCCUPIED, RegionGrid.STATUS_MASK, RegionGrid.FRONTIER,
+         RegionGrid.INFLATED)

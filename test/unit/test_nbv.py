@@ -1,11 +1,12 @@
 """Next-best-view strategies (uav_explorer.nbv) on hand-made Region grids."""
+import logging
+
 import numpy as np
 import pytest
 from scipy import stats
 
 from uav_explorer import nbv
-
-UNKNOWN, FREE, OCCUPIED = nbv.UNKNOWN, nbv.FREE, nbv.OCCUPIED
+from uav_explorer.status import FREE, OCCUPIED, UNKNOWN
 
 
 def corridor(n=10, frontier_at=(), res=1.0, current=(0, 0, 0), blocked=()):
@@ -124,7 +125,8 @@ def test_seed_code_mode_takes_random_steps_at_rate_p_random():
     assert off <= s.random_steps  # every other goal is the frontier goal
 
 
-def test_predefined_skips_blocked_waypoints_and_loops():
+def test_predefined_skips_blocked_waypoints_and_loops(caplog):
+    caplog.set_level(logging.INFO, logger='uav_explorer.nbv')
     status = np.full((8, 1, 1), FREE, dtype=np.uint8)
     status[5] = OCCUPIED
     waypoints = [(2.2, 0.2, 0.2), (5.5, 0.5, 0.5), (20.0, 0.5, 0.5), (6.4, 0.1, 0.3)]
@@ -138,7 +140,7 @@ def test_predefined_skips_blocked_waypoints_and_loops():
     # Region 6 lies behind the obstacle at 5 and is unreachable from 2: everything else is skipped.
     assert p.choose(at(2)) is None
     assert p.choose(at(7)) == (6, 0, 0)
-    reasons = ' '.join(r for _, r in p.skipped)
+    reasons = ' '.join(r.getMessage() for r in caplog.records if 'skipping waypoint' in r.getMessage())
     assert 'not passable' in reasons and 'outside the grid' in reasons and 'not reachable' in reasons
     assert p.choose(at(6)) is None and p.laps >= 1  # 2 is behind the obstacle from 6
 

@@ -190,7 +190,7 @@ class NbvPlanner:
         if here is None:
             rospy.logwarn_throttle(5.0, 'nbv_planner: no passable Region near %s; hovering' % np.round(pos, 2))
             return None
-        view = nbv.make_view(status, front, passable, here, origin, res, allow=allow, time=ns * 1e-9)
+        view = nbv.make_view(status, front, passable, here, origin, res, allow=allow)
         goal = self.strategy.choose(view)
         if goal is None and self.name != 'random_walk':
             if not self.fell_back:
