@@ -5,7 +5,8 @@ For each: how often a 570 s trial calls it, the time per call of ours and of the
 the results are bit-identical, and what that means for the CPU of a trial. A helper on a path that
 feeds the map (the flight's quaternion per physics step, a scan's transform) must stay bit-identical
 or every trial changes; one on a hot path must not get slower. The library is then the reference
-in the unit tests instead.
+in the unit tests instead. (The height colours of the map markers were measured here too, bit-identical
+and as fast; they are matplotlib.colors.hsv_to_rgb now.)
 
     source env.sh && python bench/library_swaps.py
 """
@@ -13,7 +14,6 @@ import os
 import sys
 import timeit
 
-import matplotlib.colors
 import numpy as np
 from scipy import ndimage
 from scipy.spatial.transform import Rotation
@@ -21,7 +21,7 @@ from scipy.spatial.transform import Rotation
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 from bench.machine import describe  # noqa: E402
 
-from uav_explorer import frontier, geometry, mapviz  # noqa: E402
+from uav_explorer import frontier, geometry  # noqa: E402
 from uav_explorer.grid import OccupancyGrid  # noqa: E402
 from uav_explorer.world import load_world  # noqa: E402
 
@@ -67,13 +67,6 @@ def main():
     line('frontier dilation (6-nb)', 'occupancy_grid, every Region grid (4 Hz)', 2280,
          per_call(lambda: frontier._dilate(unknown, (0, 1, 2), diagonal=False), 500),
          per_call(lambda: ndimage.binary_dilation(unknown, structure=cross), 500), same)
-
-    z = rng.uniform(0.0, 3.0, size=20000)  # ~ the occupied voxels of a 570 s map
-    hsv = lambda: matplotlib.colors.hsv_to_rgb(np.stack([(1.0 - np.clip(z / 3.0, 0, 1)) * 0.8,  # noqa: E731
-                                                         np.ones_like(z), np.ones_like(z)], axis=-1))
-    same = np.array_equal(mapviz.height_colors(z, 0.0, 3.0), hsv())
-    line('height colours (20k voxels)', 'octomap_server, every marker publication', 570,
-         per_call(lambda: mapviz.height_colors(z, 0.0, 3.0), 20), per_call(hsv, 20), same)
 
     world = load_world('single_target')
     g = OccupancyGrid(world.bounds_min, world.bounds_max)

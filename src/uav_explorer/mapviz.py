@@ -1,7 +1,9 @@
 """What octomap_server shows of a map, without ROS: height colours and the 2-D projection.
 
-numpy only. Colours follow octomap_server's heightMapColor (hue by height, colour factor 0.8).
+numpy and matplotlib.colors. Colours follow octomap_server's heightMapColor (hue by height, colour
+factor 0.8: full saturation and value, the hue running from 0.8 at the bottom to 0 at the top).
 """
+import matplotlib.colors
 import numpy as np
 
 
@@ -16,17 +18,9 @@ def height_colors(z, z_min, z_max, color_factor=0.8):
         np.ndarray: (N, 3) float in [0, 1].
     """
     span = max(z_max - z_min, 1e-9)
-    h = (1.0 - np.clip((np.asarray(z, dtype=np.float64) - z_min) / span, 0.0, 1.0)) * color_factor * 6.0
-    i = np.floor(h).astype(int)
-    f = h - i
-    f = np.where(i % 2 == 0, 1.0 - f, f)
-    v, m, n = np.ones_like(h), np.zeros_like(h), 1.0 - f
-    table = {0: (v, n, m), 1: (n, v, m), 2: (m, v, n), 3: (m, n, v), 4: (n, m, v), 5: (v, m, n), 6: (v, n, m)}
-    rgb = np.zeros((len(h), 3))
-    for k, (r, g, b) in table.items():
-        sel = i == k
-        rgb[sel] = np.stack([r[sel], g[sel], b[sel]], axis=1)
-    return rgb
+    hue = (1.0 - np.clip((np.asarray(z, dtype=np.float64) - z_min) / span, 0.0, 1.0)) * color_factor
+    ones = np.ones_like(hue)
+    return matplotlib.colors.hsv_to_rgb(np.stack([hue, ones, ones], axis=-1)).reshape(-1, 3)
 
 
 def project(occupied, free, lo, hi, res, z_min=-np.inf, z_max=np.inf):
