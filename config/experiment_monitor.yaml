@@ -10,4 +10,5 @@ tol: 0.10                    # [m] scoring tolerance (DESIGN.md section 5)
 density: 400.0               # [1/m^2] samples on the true surfaces
 stall_timeout: 120.0         # [s] wall; generous, a loaded machine must not fail a trial
 service_timeout: 30.0        # [s] wall, for octomap_server/save_map to appear
+save_timeout: 180.0          # [s] wall, for its answer (octomap_server waits up to 120 s for the last clouds)
 progress_period: 30.0        # [s] sim time between progress lines (0: none)

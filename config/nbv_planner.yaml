@@ -17,5 +17,6 @@ takeoff_tolerance: 0.2       # [m]
 base_frame: base_link
 frame_id: world
 tf_timeout: 5.0              # [s] wall
-service_timeout: 30.0        # [s] wall, for plan_path at start
+service_timeout: 30.0        # [s] wall, for plan_path at start and for each answer (astar_planner
+                             # waits up to its grid_timeout, 10 s, for the grid a request names)
 lockstep: true

@@ -11,7 +11,11 @@
   <arg name="cloud" default="true" doc="rebuild the cloud (not in the bag) from scan and /tf with laser_to_cloud"/>
   <!-- nodes run in ROS_HOME: a relative `bag` means relative to where roslaunch was typed -->
   <arg name="bag_path" value="$(eval arg('bag') if arg('bag').startswith('/') else env('PWD') + '/' + arg('bag'))"/>
+  <!-- refused before anything starts, exit code 1: a missing file (roslaunch names it) or one that
+       is not a rosbag (its first bytes are not the format's header) -->
+  <arg name="bag_is_a_rosbag" value="$(eval 'true' if open(arg('bag_path'), 'rb').read(13) == b'#ROSBAG V2.0\n' else arg('bag_path') + ' is not a rosbag')"/>
 
+  <group if="$(arg bag_is_a_rosbag)">
   <param name="/use_sim_time" value="true"/>
 
   <node pkg="rosbag" type="play" name="play" output="log"
@@ -21,4 +25,5 @@
     <param name="lockstep" value="false"/>
   </node>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find uav_explorer)/rviz/replay.rviz"/>
+  </group>
 </launch>

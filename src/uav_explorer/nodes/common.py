@@ -144,6 +144,31 @@ def fatal(message, code=2):
     sys.exit(code)
 
 
+def call_service(proxy, timeout, *args, **kwargs):
+    """``proxy(*args, **kwargs)`` with a limit of `timeout` seconds of wall time: a rospy service call
+    has none, so a server that hangs would hang its caller for ever.
+
+    Raises:
+        rospy.ROSException: no answer in time (make a new proxy before the next call: the old one
+            may still be waiting). rospy.ServiceException: the call failed.
+    """
+    result = {}
+
+    def call():
+        try:
+            result['response'] = proxy(*args, **kwargs)
+        except Exception as e:  # handed to the caller below
+            result['error'] = e
+    caller = threading.Thread(target=call, daemon=True)
+    caller.start()
+    caller.join(timeout)
+    if caller.is_alive():
+        raise rospy.ROSException('%s: no answer within %g s' % (proxy.resolved_name, timeout))
+    if 'error' in result:
+        raise result['error']
+    return result['response']
+
+
 def lookup_transform(buffer, target, source, stamp, timeout):
     """tf2 lookup at `stamp`, waiting up to `timeout` seconds of WALL time.
 

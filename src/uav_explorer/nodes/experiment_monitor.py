@@ -13,7 +13,7 @@ from sensor_msgs.msg import PointCloud2
 
 from uav_explorer import conversions, overview, scoring, trial
 from uav_explorer.msg import Collision, Counter, Coverage
-from uav_explorer.nodes.common import Acknowledger, fatal, init_node, load_world_or_exit, read_params
+from uav_explorer.nodes.common import Acknowledger, call_service, fatal, init_node, load_world_or_exit, read_params
 from uav_explorer.params import Param, Spec, non_negative, positive
 from uav_explorer.srv import SaveMap
 
@@ -34,6 +34,8 @@ PARAMS = Spec('experiment_monitor', [
     Param('density', float, '[1/m^2] samples on the true surfaces', positive),
     Param('stall_timeout', float, '[s] wall time without sim progress before the trial fails', positive),
     Param('service_timeout', float, '[s] wall time to wait for octomap_server/save_map to appear', positive),
+    Param('save_timeout', float, "[s] wall time for save_map's answer (octomap_server waits up to its own "
+          'save_timeout for the last clouds first)', positive),
     Param('progress_period', float, '[s] sim time between progress lines on the screen (0: none)', non_negative),
 ])
 
@@ -69,6 +71,7 @@ class ExperimentMonitor:
                      'seed': P['seed'], 'duration': self.duration, 'versions': versions()}
         self.stall_timeout = P['stall_timeout']
         self.service_timeout = P['service_timeout']
+        self.save_timeout = P['save_timeout']
         try:
             trial.prepare(self.out, P['overwrite'])
         except (trial.TrialExists, OSError) as e:
@@ -177,7 +180,8 @@ class ExperimentMonitor:
         path = os.path.join(self.out, 'map.bt')
         try:
             rospy.wait_for_service('octomap_server/save_map', self.service_timeout)
-            resp = rospy.ServiceProxy('octomap_server/save_map', SaveMap)(path, conversions.to_stamp(self.end_ns))
+            resp = call_service(rospy.ServiceProxy('octomap_server/save_map', SaveMap), self.save_timeout, path,
+                                conversions.to_stamp(self.end_ns))
         except (rospy.ROSException, rospy.ServiceException) as e:
             return self.fail('could not ask octomap_server to save the map: %s' % e)
         if not resp.success:

@@ -7,7 +7,7 @@ from nav_msgs.msg import Path
 
 from uav_explorer import astar, conversions, nbv
 from uav_explorer.msg import Counter, RegionGrid
-from uav_explorer.nodes.common import (Acknowledger, fatal, init_node, load_world_or_exit, lookup_transform,
+from uav_explorer.nodes.common import (Acknowledger, call_service, fatal, init_node, load_world_or_exit, lookup_transform,
                                       read_params, tf_inputs)
 from uav_explorer.params import Param, Spec, at_least, non_negative, one_of, positive, probability
 from uav_explorer.srv import PlanPath
@@ -38,7 +38,7 @@ PARAMS = Spec('nbv_planner', [
     Param('base_frame', str, "the quadrotor's body frame"),
     Param('frame_id', str, 'the map frame'),
     Param('tf_timeout', float, "[s] wall time to wait for the quadrotor's pose at a grid's stamp", non_negative),
-    Param('service_timeout', float, '[s] wall time to wait for the plan_path service at start', positive),
+    Param('service_timeout', float, '[s] wall time to wait for the plan_path service at start, and for each answer', positive),
     Param('lockstep', bool, 'acknowledge on `processed`'),
 ])
 
@@ -205,10 +205,10 @@ class NbvPlanner:
             return None
         centre = origin + (np.array(goal) + 0.5) * res
         try:
-            resp = self.plan_path(start=Point(*pos), goal=Point(*centre), allow_unknown=self.allow_unknown,
-                                  grid_stamp=msg.header.stamp)
+            resp = call_service(self.plan_path, self.service_timeout, start=Point(*pos), goal=Point(*centre),
+                                allow_unknown=self.allow_unknown, grid_stamp=msg.header.stamp)
         except (rospy.ServiceException, rospy.ROSException) as e:
-            # astar_planner died or restarts: no plan for this grid, try again on the next one
+            # astar_planner died, restarts or hangs: no plan for this grid, try again on the next one
             rospy.logerr_throttle(5.0, 'nbv_planner: plan_path failed: %s' % e)
             self.plan_path = rospy.ServiceProxy('plan_path', PlanPath, persistent=True)
             return None

@@ -28,7 +28,7 @@ class PhysicsWorld:
         gui (bool): open pybullet's window instead of DIRECT mode.
     """
 
-    def __init__(self, world, rate=400.0, gui=False):
+    def __init__(self, world, rate=200.0, gui=False):
         self.client = pybullet.connect(pybullet.GUI if gui else pybullet.DIRECT)
         self.p = _Client(self.client)
         self.p.resetSimulation()

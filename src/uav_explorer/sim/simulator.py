@@ -1,7 +1,7 @@
 """The quadrotor simulator without ROS: physics steps on an integer clock, the LIDAR, collisions.
 
 Time is counted in physics steps and nanoseconds, so stamps are exact and schedules never drift:
-at 400 Hz the state (100 Hz) is due every 4 steps and a scan (40 Hz) every 10.
+at 200 Hz (config/sim.yaml) the state (100 Hz) is due every 2 steps and a scan (40 Hz) every 5.
 """
 import logging
 import math
@@ -54,7 +54,7 @@ class Simulator:
         ray_threads (int): threads for the ray cast (0: all cores); results do not depend on it.
     """
 
-    def __init__(self, world, seed=0, physics_rate=400.0, state_rate=100.0, laser=None, flight=None, gui=False,
+    def __init__(self, world, seed=0, physics_rate=200.0, state_rate=100.0, laser=None, flight=None, gui=False,
                  collision_gap=0.1, ray_threads=0):
         self.world = world
         self.laser = dict(lidar.UTM30LX, **(laser or {}))
