@@ -95,3 +95,27 @@ def test_a_yaml_that_is_not_a_mapping_is_refused(tmp_path):
     f.write_text('rate: [1,\n')
     with pytest.raises(params.ParamError, match='cannot read'):
         SPECS['sim'].load_defaults(str(f))
+
+
+def test_the_node_tables_key_parameters_exist():
+    """The README's node table names parameters the nodes read (no stale or misspelt names)."""
+    import re
+    with open(os.path.join(resources.package_dir(), 'README.md')) as f:
+        rows = [line for line in f if line.startswith('| `') and line.count('|') == 6]
+    seen = set()
+    for row in rows:
+        cells = [c.strip() for c in row.strip().strip('|').split('|')]
+        node = cells[0].strip('`')
+        if node not in SPECS or len(cells) != 5 or cells[1].startswith('`~'):  # not a row of the parameter table
+            continue
+        seen.add(node)
+        names = SPECS[node].by_name
+        for token in re.findall(r'`([^`]+)`', cells[4]):
+            m = re.fullmatch(r'([\w/]*?)/?\{([\w,]+)\}', token)
+            expanded = [m.group(1) + ('/' if m.group(1) else '') + k for k in m.group(2).split(',')] if m else [token]
+            for name in expanded:
+                if name.endswith('/*'):
+                    assert any(n.startswith(name[:-1]) for n in names), (node, name)
+                else:
+                    assert name in names or any(n.startswith(name + '/') for n in names), (node, name)
+    assert seen == set(SPECS), 'nodes missing from the node table'
