@@ -20,8 +20,9 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 from bench.launching import free_port  # noqa: E402
 from bench.machine import describe  # noqa: E402
+from uav_explorer import registry  # noqa: E402
 
-STRATEGIES = ('predefined', 'random_walk', 'frontier', 'frontier_random')
+STRATEGIES = registry.names()
 KEYS = ('mesh_coverage', 'cell_coverage', 'surface_completeness', 'target_completeness', 'surface_accuracy')
 
 

@@ -20,7 +20,7 @@ from scipy import ndimage
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 from bench.machine import describe  # noqa: E402
 
-from uav_explorer import astar, nbv  # noqa: E402
+from uav_explorer import astar, nbv, registry  # noqa: E402
 
 from uav_explorer.status import FREE, OCCUPIED, UNKNOWN  # noqa: E402
 RES = 0.5
@@ -68,7 +68,7 @@ def run(occ, replans, known, rng, strategy_name):
     """Times `replans` replans; returns per-stage and total latencies [ms] and the outcomes."""
     inflated = ndimage.binary_dilation(occ, structure=np.ones((3, 3, 3), dtype=bool))
     starts = np.argwhere(~inflated & (np.indices(occ.shape)[2] <= int(2.5 / RES)))
-    strategy = nbv.make_strategy(strategy_name, rng)
+    strategy = registry.from_config(strategy_name, rng)
     rows, outcomes = [], {'goal': 0, 'no goal': 0, 'no path': 0}
     for n in range(replans + 5):
         here = tuple(int(v) for v in starts[rng.integers(len(starts))])

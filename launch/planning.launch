@@ -1,7 +1,7 @@
 <!-- Planning (DESIGN.md §2): next-best view, A*, the P-controller. -->
 <launch>
   <arg name="world" default="single_target"/>
-  <arg name="strategy" default="frontier_random" doc="predefined, random_walk, frontier or frontier_random"/>
+  <arg name="strategy" default="frontier_random" doc="a registered strategy (the README's parameter table lists their blocks) or module:Class"/>
   <arg name="seed" default="0"/>
 
   <node pkg="uav_explorer" type="astar_planner" name="astar_planner" output="screen" required="true">

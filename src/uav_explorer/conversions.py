@@ -3,6 +3,8 @@
 PointCloud2 ↔ (N, 3) arrays go through np.frombuffer / tobytes, never per-point loops.
 Stamps travel as integer nanoseconds so the lock-step comparisons are exact.
 """
+import math
+
 import numpy as np
 import rospy
 from rospy.numpy_msg import numpy_msg
@@ -20,6 +22,9 @@ CLOUD_FIELDS = [PointField('x', 0, PointField.FLOAT32, 1), PointField('y', 4, Po
                 PointField('z', 8, PointField.FLOAT32, 1), PointField('ret', 12, PointField.FLOAT32, 1)]
 _DTYPES = {PointField.INT8: 'i1', PointField.UINT8: 'u1', PointField.INT16: 'i2', PointField.UINT16: 'u2',
            PointField.INT32: 'i4', PointField.UINT32: 'u4', PointField.FLOAT32: 'f4', PointField.FLOAT64: 'f8'}
+
+#: the orientation of a plan's poses when its goal has no yaw (keep the yaw): exactly the identity
+NO_YAW = (0.0, 0.0, 0.0, 1.0)
 
 
 def stamp_ns(stamp):
@@ -143,10 +148,30 @@ def cloud_arrays(msg):
     return points, returned
 
 
-def path(ns, frame_id, points, quaternion=(0, 0, 0, 1)):
-    """nav_msgs/Path through (N, 3) points [m]."""
+def path(ns, frame_id, points, quaternion=NO_YAW):
+    """nav_msgs/Path through (N, 3) points [m], every pose with `quaternion` (see goal_yaw_quaternion)."""
     h = header(ns, frame_id)
     return Path(header=h, poses=[PoseStamped(header=h, pose=pose_msg(p, quaternion)) for p in points])
+
+
+def goal_yaw_quaternion(yaw):
+    """The orientation that carries a goal's yaw in a plan: the yaw's quaternion with w <= 0.
+
+    q and -q are the same rotation, so every tool reads the right yaw; the sign keeps a goal of yaw 0
+    (0, 0, 0, -1) apart from NO_YAW, the exact identity, which means "keep the yaw".
+    """
+    z, w = math.sin(0.5 * yaw), math.cos(0.5 * yaw)
+    return (0.0, 0.0, -z, -w) if w > 0 else (0.0, 0.0, z, w)
+
+
+def plan_yaw(msg):
+    """The goal yaw [rad] a nav_msgs/Path plan carries in its last pose, or None (keep the yaw)."""
+    if not msg.poses:
+        return None
+    q = msg.poses[-1].pose.orientation
+    if (q.x, q.y, q.z, q.w) == NO_YAW:
+        return None
+    return float(geometry.yaw_of((q.x, q.y, q.z, q.w)))
 
 
 def path_points(msg):

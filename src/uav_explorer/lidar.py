@@ -4,6 +4,8 @@ ROS-free. Angles follow the sensor_msgs/LaserScan convention θ_i = angle_min + 
 counter-clockwise about the laser frame's z axis from its x axis. (The paper's θ = π − (…) flips x
 and the seed code used 180 for π and read every beam as ranges[0]: DESIGN.md §8.)
 """
+import dataclasses
+
 import numpy as np
 
 #: hector_quadrotor's Hokuyo UTM-30LX.
@@ -75,3 +77,30 @@ def split_cloud(points, returned, origin, reach):
         d = ends - origin
         ends = origin + d * (reach / np.maximum(np.linalg.norm(d, axis=1), 1e-9))[:, None]
     return hits, ends, int((~finite).sum())
+
+
+@dataclasses.dataclass(frozen=True)
+class Sensor:
+    """What a planner knows of the LIDAR, to cast its rays from a candidate pose.
+
+    Attributes:
+        angle_min, angle_max (float): [rad] the first and last beam in the laser frame (LaserScan).
+        beams (int): beams per scan.
+        range_min, range_max (float): [m].
+        mount (np.ndarray): (4, 4) the laser frame in the body frame (base_link <- laser).
+    """
+    angle_min: float
+    angle_max: float
+    beams: int
+    range_min: float
+    range_max: float
+    mount: np.ndarray
+
+    @property
+    def blind_sector(self):
+        """(start, end) [rad] in the laser frame, counter-clockwise: the angles no beam covers."""
+        return self.angle_max, self.angle_min + 2 * np.pi
+
+    def directions(self):
+        """np.ndarray: (beams, 3) unit beam directions in the laser frame."""
+        return beam_directions(self.angle_min, (self.angle_max - self.angle_min) / (self.beams - 1), self.beams)

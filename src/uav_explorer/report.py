@@ -35,8 +35,7 @@ import numpy as np
 import yaml
 from scipy import stats
 
-from uav_explorer import curves, resources
-from uav_explorer.nbv import STRATEGIES
+from uav_explorer import curves, registry, resources
 from uav_explorer.trial import interrupted, no_trials, read_object, summary_paths, write_atomic
 
 LOG = logging.getLogger(__name__)
@@ -195,13 +194,13 @@ def _values(trials, world, strategy, metric):
 
 
 def _layout(trials, paper=None):
-    """Worlds (the paper's order first, then by name) and strategies (nbv.STRATEGIES first) present."""
+    """Worlds (the paper's order first, then by name) and strategies (the registry's order first) present."""
     def ordered(names, first):
         first = list(first)
         return sorted(set(names), key=lambda n: (first.index(n) if n in first else len(first), n))
     paper_worlds = ((paper or {}).get('table2') or {}).get('mesh_coverage') or {}
     return (ordered((t['world'] for t in trials), paper_worlds),
-            ordered((t['strategy'] for t in trials), STRATEGIES))
+            ordered((t['strategy'] for t in trials), registry.names()))
 
 
 def _paper_cell(paper, metric, world, strategy):

@@ -26,7 +26,7 @@ import tempfile
 import time
 
 from uav_explorer import trial as trial_dir
-from uav_explorer.nbv import STRATEGIES
+from uav_explorer import registry
 from uav_explorer.world import WorldError, load_world, world_names
 
 #: Settings that make two trials of the same world, strategy and seed comparable.
@@ -73,10 +73,10 @@ def check_args(a):
         except (OSError, ValueError) as e:
             raise SweepError('--worlds: unknown world %r (%s); valid names: %s'
                              % (w, e, ', '.join(world_names())))
-    bad = [s for s in a.strategies if s not in STRATEGIES]
+    bad = [s for s in a.strategies if s not in registry.names() and ':' not in s]
     if bad:
         raise SweepError('--strategies: unknown strategy %s; valid names: %s'
-                         % (', '.join(repr(s) for s in bad), ', '.join(STRATEGIES)))
+                         % (', '.join(repr(s) for s in bad), ', '.join(registry.names())))
     if len(set(a.worlds)) != len(a.worlds) or len(set(a.strategies)) != len(a.strategies):
         raise SweepError('--worlds/--strategies: a name is given twice')
     if a.seeds <= 0:
@@ -317,7 +317,7 @@ def parser():
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument('--worlds', nargs='+', default=['single_target', 'multiple_targets'],
                     help='world names (or world YAML paths), space- or comma-separated')
-    ap.add_argument('--strategies', nargs='+', default=list(STRATEGIES), help='space- or comma-separated')
+    ap.add_argument('--strategies', nargs='+', default=list(registry.names()), help='space- or comma-separated')
     ap.add_argument('--seeds', type=int, default=10, help='N: seeds 0 .. N-1')
     ap.add_argument('--duration', type=float, default=570.0, help='[s] of sim time per trial')
     ap.add_argument('--jobs', type=int, default=2, help='trials at a time')

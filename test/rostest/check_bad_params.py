@@ -16,7 +16,8 @@ CASES = {
     'octomap_server': ('_insert_batch:=300', '~insert_batch: must be between 1 and 255, got 300'),
     'occupancy_grid': ('_frontier_method:=sobel', "~frontier_method: must be one of 'canny', 'neighbour', got 'sobel'"),
     'astar_planner': ('_grid_timeout:=0', '~grid_timeout: must be > 0, got 0.0'),
-    'nbv_planner': ('_strategy:=bogus', "~strategy: must be one of 'predefined', 'random_walk'"),
+    'nbv_planner': ('_strategy:=bogus', "~strategy: unknown strategy 'bogus': registered are predefined, random_walk, "
+                                        "frontier, frontier_random"),
     'controller': ('_lookahead:=-0.5', '~lookahead: must be >= 0, got -0.5'),
     'experiment_monitor': ('_duration:=-5', '~duration: must be > 0, got -5.0'),
 }
@@ -39,6 +40,10 @@ class BadParamsCheck(unittest.TestCase):
         for node, (arg, message) in CASES.items():
             with self.subTest(node=node):
                 self.check(node, arg, message)
+
+    def test_a_strategy_from_outside_that_does_not_import_is_named(self):
+        self.check('nbv_planner', '_strategy:=no_such_module:Mine', "~strategy: strategy 'no_such_module:Mine': module "
+                   "'no_such_module' does not import")
 
     def test_a_world_file_that_does_not_exist_is_named(self):
         self.check('occupancy_grid', '_world:=/nonexistent/room.yaml', '~world: ')

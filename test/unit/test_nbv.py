@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from uav_explorer import nbv
+from uav_explorer import nbv, params, registry, waypoints
+from uav_explorer.world import load_world
 from uav_explorer.status import FREE, OCCUPIED, UNKNOWN
 
 
@@ -160,20 +161,21 @@ def test_predefined_loops_over_reachable_waypoints():
     assert seq == [1, 4, 1, 4, 1] and p.laps == 2
 
 
-def test_make_strategy_builds_each_and_lists_names_on_error():
+def test_the_registry_builds_each_from_its_block_and_lists_names_on_error(single):
     rng = np.random.default_rng(0)
-    for name in nbv.STRATEGIES:
-        assert hasattr(nbv.make_strategy(name, rng), 'choose')
-    assert nbv.make_strategy('frontier_random', rng, mode='seed_code', p_random=0.5).p_random == 0.5
-    assert len(nbv.make_strategy('predefined', rng, pattern='seed_code').waypoints) == 28
-    with pytest.raises(ValueError) as err:
-        nbv.make_strategy('frontier_random_walk', rng)
-    for name in nbv.STRATEGIES:
+    assert registry.names()[:4] == ('predefined', 'random_walk', 'frontier', 'frontier_random')
+    for name in registry.names():
+        assert hasattr(registry.from_config(name, rng, single), 'choose')
+    assert registry.from_config('frontier_random', rng, mode='seed_code', p_random=0.5).p_random == 0.5
+    assert len(registry.from_config('predefined', rng, single, pattern='seed_code').waypoints) == 28
+    with pytest.raises(registry.StrategyError) as err:
+        registry.get('frontier_random_walk')
+    for name in registry.names():
         assert name in str(err.value)
-    with pytest.raises(ValueError, match='bad parameters'):
-        nbv.make_strategy('frontier', rng, sigma=1.0)
-    with pytest.raises(ValueError, match='gaussian, seed_code'):
-        nbv.make_strategy('frontier_random', rng, mode='uniform')
+    with pytest.raises(params.ParamError, match='~frontier: no parameter sigma'):
+        registry.from_config('frontier', rng, sigma=1.0)
+    with pytest.raises(params.ParamError, match="~frontier_random/mode: must be one of 'gaussian', 'seed_code'"):
+        registry.from_config('frontier_random', rng, mode='uniform')
 
 
 def footprint_distance(points, box):
@@ -182,30 +184,35 @@ def footprint_distance(points, box):
     return np.hypot(gap[:, 0], gap[:, 1])
 
 
-def test_circle_single_duck_keeps_clear_of_walls_and_duck():
-    w = nbv.circle_waypoints(targets=nbv.SINGLE_TARGET)
+def targets(world):
+    return [s.aabb() for s in world.surfaces() if s.target]
+
+
+def test_circle_single_duck_keeps_clear_of_walls_and_duck(single):
+    w = waypoints.circle_waypoints(single.bounds_min, single.bounds_max, targets(single))
     assert w.shape == (32, 3) and set(w[:, 2]) == {1.0, 2.0}
     r = np.hypot(w[:, 0] - 5, w[:, 1] - 5)
     np.testing.assert_allclose(r, r[0])
     assert 1.75 < r[0] < 4.0
     assert np.all(w[:, :2] >= 1.0) and np.all(w[:, :2] <= 9.0)
-    assert footprint_distance(w, nbv.SINGLE_TARGET[0]).min() >= 0.75
+    assert footprint_distance(w, targets(single)[0]).min() >= 0.75
 
 
 def test_circle_three_ducks_flies_the_low_ring_only_where_clear():
-    w = nbv.circle_waypoints(targets=nbv.MULTIPLE_TARGETS)
+    multiple = load_world('multiple_targets')
+    w = waypoints.circle_waypoints(multiple.bounds_min, multiple.bounds_max, targets(multiple))
     low, high = w[w[:, 2] == 1.0], w[w[:, 2] == 2.0]
     assert len(high) == 16 and 0 < len(low) < 16
-    for box in nbv.MULTIPLE_TARGETS:
+    for box in targets(multiple):
         assert footprint_distance(low, box).min() >= 0.75
     assert np.all(w[:, :2] >= 1.0 - 1e-9) and np.all(w[:, :2] <= 9.0 + 1e-9)
     np.testing.assert_allclose(np.hypot(w[:, 0] - 6, w[:, 1] - 6), 3.0)
     with pytest.raises(ValueError, match='wall_clearance'):
-        nbv.circle_waypoints(centre_xy=(0.5, 5))
+        waypoints.circle_waypoints(multiple.bounds_min, multiple.bounds_max, centre_xy=(0.5, 5))
 
 
 def test_seed_code_waypoints_are_a_square_low_and_an_inner_pattern_high():
-    w = nbv.seed_code_waypoints()
+    w = waypoints.seed_code_waypoints()
     assert w.shape == (28, 3)
     assert np.all(w[:14, 2] == 1.0) and np.all(w[14:, 2] == 2.0)
     low = w[:14, :2]

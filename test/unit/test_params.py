@@ -66,8 +66,8 @@ def test_read_prefers_the_server_and_converts_ints_for_floats():
     ('sim', 'duration', -5, '~duration: must be >= 0, got -5.0'),
     ('sim', 'lag', {'octomap_server': -1}, '~lag: must map node names to seconds >= 0 (octomap_server: -1)'),
     ('sim', 'gui', 'yes', "~gui: expected true or false, got 'yes' (str)"),
-    ('nbv_planner', 'strategy', 'bogus', "~strategy: must be one of 'predefined', 'random_walk', 'frontier', "
-                                         "'frontier_random', got 'bogus'"),
+    ('nbv_planner', 'frontier_random/sigma', -1.0, '~frontier_random/sigma: must be >= 0, got -1.0'),
+    ('nbv_planner', 'strategy', '', '~strategy: must name a strategy (registered, or module:Class)'),
     ('occupancy_grid', 'sensor_model/hit', 1.5, '~sensor_model/hit: must be a probability strictly between 0 and 1'),
     ('octomap_server', 'bbx_min', [0, 1], '~bbx_min: must be a list of 3 numbers, got [0, 1]'),
     ('experiment_monitor', 'duration', 0, '~duration: must be > 0, got 0.0'),

@@ -35,6 +35,10 @@ class ControllerNode:
     the follower keeps progress along its path, so the tick of t must see the old plan first, as
     it does when the messages come in their usual order.
 
+    A plan whose last pose carries a goal yaw (uav_explorer.conversions.goal_yaw_quaternion) turns the
+    quadrotor to that yaw at ~yaw_gain, limited to ~max_yaw_rate, and holds it afterwards; a plan
+    without (the identity orientation, as a Region goal gives) keeps ~yaw_mode.
+
     ROS Parameters: PARAMS above; the defaults are config/controller.yaml's (README, "Parameters").
 
     Subscribed Topics:
@@ -59,6 +63,7 @@ class ControllerNode:
         self.state_ns = -1     # stamp of the newest state handled
         self.deferred = None   # a plan stamped after state_ns, held until its state has been handled
         self.hold_yaw = None
+        self.goal_yaw = None   # the newest plan's goal yaw: turn to it, and hold it from then on
         self.commands = 0
         # plan and state callbacks run on different threads: one at a time, so the last command
         # published for a tick is always the one computed from that tick's state and the newest plan
@@ -80,6 +85,9 @@ class ControllerNode:
             self.deferred = msg
             return
         points = conversions.path_points(msg)
+        yaw = conversions.plan_yaw(msg)
+        if yaw is not None:
+            self.goal_yaw = yaw
         self.path = controller.densify(points, self.step) if len(points) else None
         self.follower.reset()
         self.plan_stamp = conversions.stamp_ns(msg.header.stamp)
@@ -109,8 +117,12 @@ class ControllerNode:
         if self.path is None:
             return
         v, _ = self.follower.command(self.path, pos)
-        wz = controller.yaw_rate(yaw, v, mode=self.yaw_mode, hold_yaw=self.hold_yaw, k=self.yaw_gain,
-                                 max_rate=self.max_yaw_rate)
+        if self.goal_yaw is None:
+            wz = controller.yaw_rate(yaw, v, mode=self.yaw_mode, hold_yaw=self.hold_yaw, k=self.yaw_gain,
+                                     max_rate=self.max_yaw_rate)
+        else:  # a goal pose's yaw, rate-limited
+            wz = controller.yaw_rate(yaw, v, mode='hold', hold_yaw=self.goal_yaw, k=self.yaw_gain,
+                                     max_rate=self.max_yaw_rate)
         lin = controller.world_to_yaw_frame(v, yaw)
         self.pub.publish(Twist(linear=Vector3(*lin), angular=Vector3(0.0, 0.0, float(wz))))
         self.commands += 1

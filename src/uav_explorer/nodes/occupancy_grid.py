@@ -65,6 +65,9 @@ class OccupancyGridNode:
 
     Published Topics:
         region_grid (uav_explorer/RegionGrid): status, frontier and inflation bits of every Region.
+        cell_grid (uav_explorer/RegionGrid at the Cell resolution, states only): just before each
+            region_grid of the same stamp, and only while someone subscribes (a strategy with
+            ``needs_cells``: 500 kB a message in the seed room).
         coverage (uav_explorer/Coverage): mesh_coverage and cell_coverage (DESIGN.md §5), counters.
         region_markers (visualization_msgs/MarkerArray): occupied, frontier and inflated Regions.
         processed (uav_explorer/Processed).
@@ -100,6 +103,7 @@ class OccupancyGridNode:
         self.buffer = tf2_ros.Buffer(cache_time=rospy.Duration(30.0))
         self.listener = tf2_ros.TransformListener(self.buffer)
         self.grid_pub = rospy.Publisher('region_grid', RegionGrid, queue_size=None, latch=True, tcp_nodelay=True)
+        self.cell_pub = rospy.Publisher('cell_grid', RegionGrid, queue_size=None, tcp_nodelay=True)
         self.coverage_pub = rospy.Publisher('coverage', Coverage, queue_size=None, latch=True)
         self.marker_pub = rospy.Publisher('region_markers', MarkerArray, queue_size=None)
         self.sub = rospy.Subscriber('cloud', PointCloud2, self.on_cloud, queue_size=None,
@@ -141,6 +145,11 @@ class OccupancyGridNode:
                                    % self.skipped_points)
 
     def publish(self, ns):
+        if self.cell_pub.get_num_connections() > 0:  # a strategy that reads Cells (nbv_planner asks)
+            cells, (cx, cy, cz) = self.grid.cell_state(), self.grid.cells.shape
+            self.cell_pub.publish(RegionGrid(header=conversions.header(ns, self.frame_id),
+                                             origin=Point(*self.grid.cells.lo), resolution=self.grid.cells.res,
+                                             nx=cx, ny=cy, nz=cz, data=cells.tobytes()))
         data, (nx, ny, nz) = self.grid.to_message_arrays(method=self.method, radius=self.radius, margin=self.margin)
         status = (data & RegionGrid.STATUS_MASK).reshape(nx, ny, nz)
         front = ((data & RegionGrid.FRONTIER) > 0).reshape(nx, ny, nz)
