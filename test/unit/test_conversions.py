@@ -103,3 +103,15 @@ def test_scans_read_as_numpy_hold_what_was_published():
     assert back.ranges.dtype == np.float32 and np.array_equal(back.ranges, ranges)
     assert np.array_equal(conversions.scan_ranges(back), ranges.astype(np.float64))
     assert back.header.stamp == msg.header.stamp and back.angle_increment == np.float32(msg.angle_increment)
+
+
+def test_a_plan_carries_a_goal_yaw_apart_from_keep_the_yaw():
+    pts = np.array([[0.0, 0.0, 1.0], [1.0, 2.0, 1.0]])
+    held = conversions.path(5, 'world', pts)
+    assert conversions.plan_yaw(held) is None
+    for yaw in (0.0, 1.2, -2.5, np.pi, -np.pi / 2):
+        q = conversions.goal_yaw_quaternion(yaw)
+        assert q != conversions.NO_YAW and q[3] <= 0 and np.isclose(np.linalg.norm(q), 1.0)
+        got = conversions.plan_yaw(conversions.path(5, 'world', pts, q))
+        assert np.isclose(np.cos(got), np.cos(yaw)) and np.isclose(np.sin(got), np.sin(yaw))
+    assert conversions.plan_yaw(conversions.path(5, 'world', np.zeros((0, 3)))) is None
