@@ -9,7 +9,8 @@ Against the records (default): runs seeds 0 .. N-1 of every world x strategy of 
 sweep (570 s each) and compares each trial with its record in ``docs/reproduction``: its
 ``coverage.csv`` thinned the way ``keep_records`` thins it must equal the record's byte for byte,
 and every metric of ``summary.json`` (all fields but the machine's: wall_s, rtf, versions,
-world_file) must be equal.
+world_file) must be equal. Columns and metrics a record does not have (they came later, as the
+reconstruction scores did) are left out of the comparison and named once.
 
 Short fingerprints (``--short S``): runs seed 0 of every world x strategy for S s and compares the
 SHA-256 of each trial's full ``coverage.csv`` and ``map.bt`` and its summary metrics with the
@@ -31,12 +32,14 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(HERE))
 from bench.machine import describe  # noqa: E402
 
-from uav_explorer import records  # noqa: E402
+from uav_explorer import records, trial  # noqa: E402
 from uav_explorer.trial import read_object  # noqa: E402
 
 #: summary fields that describe the machine or the checkout, not the trial's result
 MACHINE = ('wall_s', 'rtf', 'versions', 'world_file', 'reason')
 FINGERPRINTS = os.path.join(HERE, 'fingerprints.json')
+#: coverage.csv's columns when fingerprints.json was recorded without a list of its own
+FINGERPRINT_COLUMNS = trial.COLUMNS[:10]
 
 
 def metrics(summary):
@@ -77,6 +80,7 @@ def against_records(a, out):
     else:
         run_sweep(out, worlds, strategies, a.seeds, duration, a.jobs)
     same = total = 0
+    added = set()
     for seed in range(a.seeds):
         for w in worlds:
             for s in strategies:
@@ -96,18 +100,29 @@ def against_records(a, out):
                     old_csv = f.read()
                 old = metrics(read_object(os.path.join(rec, 'summary.json')))
                 diffs = []
+                columns = old_csv.split('\n', 1)[0].split(',')
+                added |= set(thinned.split('\n', 1)[0].split(',')) - set(columns)
+                try:
+                    thinned = records.project(thinned, columns)
+                except ValueError as e:
+                    diffs.append(str(e))
                 if thinned != old_csv:
                     diffs.append('coverage.csv ' + first_difference(old_csv, thinned))
-                diffs += ['%s %r vs %r' % (k, old.get(k), v) for k, v in sorted(metrics(ns).items())
-                          if old.get(k) != v]
+                new = metrics(ns)
+                added |= set(new) - set(old)
+                diffs += ['%s %r vs %r' % (k, v, new.get(k)) for k, v in sorted(old.items()) if new.get(k) != v]
                 same += not diffs
                 print('  %s/%s/%d: %s (RTF %.2f)' % (w, s, seed, 'identical' if not diffs else
                                                      'DIFFERS: ' + '; '.join(diffs), ns.get('rtf', 0)), flush=True)
+    if added:
+        print('  (not in the records, so not compared: %s)' % ', '.join(sorted(added)))
     return same, total
 
 
-def fingerprint(folder):
-    return {'coverage.csv': sha256(os.path.join(folder, 'coverage.csv')),
+def fingerprint(folder, columns):
+    with open(os.path.join(folder, 'coverage.csv')) as f:
+        projected = records.project(f.read(), columns)
+    return {'coverage.csv': hashlib.sha256(projected.encode()).hexdigest(),
             'map.bt': sha256(os.path.join(folder, 'map.bt')),
             'summary': metrics(read_object(os.path.join(folder, 'summary.json')))}
 
@@ -116,23 +131,27 @@ def against_fingerprints(a, out):
     worlds = ['single_target', 'multiple_targets']
     strategies = ['predefined', 'random_walk', 'frontier', 'frontier_random']
     run_sweep(out, worlds, strategies, 1, a.short, a.jobs)
+    ref = None
+    if not a.write:
+        with open(FINGERPRINTS) as f:
+            ref = json.load(f)
+    columns = list(trial.COLUMNS) if a.write else ref.get('coverage_columns', list(FINGERPRINT_COLUMNS))
     got = {}
     for w in worlds:
         for s in strategies:
             try:
-                got['%s/%s/0' % (w, s)] = fingerprint(os.path.join(out, w, s, '0'))
+                got['%s/%s/0' % (w, s)] = fingerprint(os.path.join(out, w, s, '0'), columns)
             except (OSError, ValueError) as e:
                 print('  %s/%s/0: no result (%s)' % (w, s, e))
     if a.write:
         commit = subprocess.run(['git', '-C', HERE, 'rev-parse', '--short', 'HEAD'], capture_output=True,
                                 text=True).stdout.strip()
         with open(FINGERPRINTS, 'w') as f:
-            json.dump({'duration': a.short, 'recorded_at_commit': commit, 'trials': got}, f, indent=1, sort_keys=True)
+            json.dump({'duration': a.short, 'recorded_at_commit': commit, 'coverage_columns': columns, 'trials': got},
+                      f, indent=1, sort_keys=True)
             f.write('\n')
         print('wrote %d fingerprints of %g s trials (commit %s) to %s' % (len(got), a.short, commit, FINGERPRINTS))
         return len(got), len(worlds) * len(strategies)
-    with open(FINGERPRINTS) as f:
-        ref = json.load(f)
     if float(ref['duration']) != a.short:
         sys.exit('bench/fingerprints.json holds %g s trials, not %g s' % (ref['duration'], a.short))
     same = 0
@@ -142,8 +161,8 @@ def against_fingerprints(a, out):
             print('  %s: no result' % name)
             continue
         diffs = [k for k in ('coverage.csv', 'map.bt') if have[k] != want[k]]
-        diffs += ['%s %r vs %r' % (k, want['summary'].get(k), v) for k, v in sorted(have['summary'].items())
-                  if want['summary'].get(k) != v]
+        diffs += ['%s %r vs %r' % (k, v, have['summary'].get(k)) for k, v in sorted(want['summary'].items())
+                  if have['summary'].get(k) != v]
         same += not diffs
         print('  %s: %s' % (name, 'identical (coverage.csv, map.bt, summary)' if not diffs
                             else 'DIFFERS: ' + ', '.join(diffs)), flush=True)

@@ -8,6 +8,8 @@ strategy: frontier_random
 seed: 0
 tol: 0.10                    # [m] scoring tolerance (DESIGN.md section 5)
 density: 400.0               # [1/m^2] samples on the true surfaces
+map_resolution: 0.05         # [m] octomap_server's resolution
+recon_density: 1000.0        # [1/m^2] for the reconstruction scores: 3 cm apart, under the smaller tau (5 cm)
 stall_timeout: 120.0         # [s] wall; generous, a loaded machine must not fail a trial
 service_timeout: 30.0        # [s] wall, for octomap_server/save_map to appear
 save_timeout: 180.0          # [s] wall, for its answer (octomap_server waits up to 120 s for the last clouds)

@@ -66,6 +66,26 @@ def thin(text, step, where='coverage.csv'):
     return out.getvalue()
 
 
+def project(text, columns, where='coverage.csv'):
+    """coverage.csv text with only `columns`, in that order, each field's text as it was: how a trial
+    compares with a record made before later columns were added.
+
+    Raises:
+        ValueError: a column is missing (naming it and `where`).
+    """
+    rows = list(csv.reader(io.StringIO(text)))
+    if not rows:
+        raise ValueError('%s: empty' % where)
+    header = rows[0]
+    missing = [c for c in columns if c not in header]
+    if missing:
+        raise ValueError('%s: no column %s' % (where, ', '.join(missing)))
+    idx = [header.index(c) for c in columns]
+    out = io.StringIO()
+    csv.writer(out, lineterminator='\n').writerows([[r[i] if i < len(r) else '' for i in idx] for r in rows])
+    return out.getvalue()
+
+
 def portable(summary):
     """The summary with a world file of this package named relative to it (no machine's path)."""
     path = summary.get('world_file')

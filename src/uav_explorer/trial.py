@@ -7,8 +7,13 @@ import os
 import tempfile
 
 #: The columns of coverage.csv, in order (sim time, then every metric of DESIGN.md §5).
+#: the columns of coverage.csv; those after ``replans`` came with the reconstruction scores (mean over
+#: the targets, every RECON_PERIOD_S of sim time; blank before the first), and a record made before
+#: them compares on the columns it has (records.project)
 COLUMNS = ('t', 'mesh_coverage', 'cell_coverage', 'surface_completeness', 'target_completeness',
-           'surface_accuracy', 'occupied_voxels', 'collisions', 'path_length_m', 'replans')
+           'surface_accuracy', 'occupied_voxels', 'collisions', 'path_length_m', 'replans',
+           'target_recall_5cm', 'target_fscore_5cm', 'target_recall_10cm', 'target_fscore_10cm')
+RECON_COLUMNS = COLUMNS[10:]
 METRICS = ('mesh_coverage', 'cell_coverage', 'surface_completeness', 'target_completeness', 'surface_accuracy',
            'collisions', 'path_length_m', 'replans', 'wall_s', 'rtf')
 

@@ -14,6 +14,7 @@ import matplotlib.image
 import numpy as np
 import rospy
 import rostest
+import trimesh
 
 from uav_explorer.sweep import free_port
 
@@ -57,6 +58,12 @@ class TrialsCheck(unittest.TestCase):
                 img = matplotlib.image.imread(os.path.join(out, 'overview.png'))[:, :, :3]
                 self.assertGreater(len(np.unique((img * 255).astype(np.uint8).reshape(-1, 3), axis=0)), 50)
                 self.assertIn('progress: t=30/', proc.stdout)  # the progress line of the screen
+                # the reconstructed model: a mesh file per trial and per target, scored
+                mesh = trimesh.load(os.path.join(out, 'reconstruction.ply'), file_type='ply')
+                self.assertGreater(len(mesh.faces), 10000)
+                self.assertTrue(os.path.isfile(os.path.join(out, 'targets', 'duck.ply')))
+                self.assertGreater(s['reconstruction']['world']['fscore_10cm'], 0.5)
+                self.assertGreater(float(rows[-1]['target_recall_10cm']), float(rows[len(rows) // 4]['target_recall_10cm']))
                 # the same directory again is refused: no result is silently replaced
                 again = run_trial(out, 120, strategy=strategy, duration=duration)
                 self.assertIn('already holds a complete trial', again.stdout + again.stderr)

@@ -156,3 +156,11 @@ def test_cli_exit_status_and_messages(tmp_path, capsys):
     assert '--step must be > 0' in capsys.readouterr().err
     assert records.main([str(full), str(tmp_path / 'dest')]) == 0
     assert '7 trial(s)' in capsys.readouterr().out
+
+
+def test_project_keeps_the_columns_a_record_has_as_their_text():
+    text = 't,a,b,new\n0.25,0.0165,3,\n0.5,1e-05,4,0.9\n'
+    assert records.project(text, ['t', 'a', 'b']) == 't,a,b\n0.25,0.0165,3\n0.5,1e-05,4\n'
+    assert records.project(text, ['b', 't']) == 'b,t\n3,0.25\n4,0.5\n'
+    with pytest.raises(ValueError, match='coverage.csv: no column gone'):
+        records.project(text, ['t', 'gone'])

@@ -11,7 +11,7 @@ import rospy
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import PointCloud2
 
-from uav_explorer import conversions, overview, scoring, trial
+from uav_explorer import conversions, overview, reconstruction, scoring, trial
 from uav_explorer.msg import Collision, Counter, Coverage
 from uav_explorer.nodes.common import Acknowledger, call_service, fatal, init_node, load_world_or_exit, read_params
 from uav_explorer.params import Param, Spec, non_negative, positive
@@ -21,6 +21,10 @@ from uav_explorer.srv import SaveMap
 SCORES = ('surface_completeness', 'target_completeness', 'surface_accuracy', 'occupied_voxels')
 #: the trail of overview.png keeps every 10th state (10 Hz)
 TRAIL_EVERY = 10
+#: [ns] of sim time between the targets' reconstruction scores in coverage.csv (0.2 Hz)
+RECON_PERIOD = 5_000_000_000
+#: coverage.csv's reconstruction columns <- the keys of reconstruction.scores
+RECON_KEYS = {c: c[len('target_'):] for c in trial.RECON_COLUMNS}
 
 
 PARAMS = Spec('experiment_monitor', [
@@ -32,6 +36,9 @@ PARAMS = Spec('experiment_monitor', [
     Param('seed', int, 'recorded in the summary', non_negative),
     Param('tol', float, '[m] scoring tolerance (DESIGN.md section 5)', positive),
     Param('density', float, '[1/m^2] samples on the true surfaces', positive),
+    Param('map_resolution', float, "[m] octomap_server's voxel edge (the grid of the map's centres)", positive),
+    Param('recon_density', float, '[1/m^2] samples on the reconstruction and the true surfaces for its scores',
+          positive),
     Param('stall_timeout', float, '[s] wall time without sim progress before the trial fails', positive),
     Param('service_timeout', float, '[s] wall time to wait for octomap_server/save_map to appear', positive),
     Param('save_timeout', float, "[s] wall time for save_map's answer (octomap_server waits up to its own "
@@ -41,7 +48,8 @@ PARAMS = Spec('experiment_monitor', [
 
 
 class ExperimentMonitor:
-    """Writes the trial directory (summary.json, coverage.csv, map.bt, overview.png) and stops the trial.
+    """Writes the trial directory (summary.json, coverage.csv, map.bt, overview.png, reconstruction.ply,
+    targets/<name>.ply) and stops the trial.
 
     It is `required` in experiment.launch: when it exits, roslaunch ends every node. At sim time
     `~duration` (when occupancy_grid's coverage has reached it) it asks octomap_server to save
@@ -77,13 +85,15 @@ class ExperimentMonitor:
         except (trial.TrialExists, OSError) as e:
             fatal('out: %s' % e)
         self.scorer = scoring.Scorer(self.world, density=P['density'], tol=P['tol'])
+        self.truth = reconstruction.Truth(self.world, density=P['recon_density'])
+        self.map_res = P['map_resolution']
         self.lock = threading.Lock()
         self.rows = []
         self.collisions = 0
         self.collision_events = []
         # (stamp ns, value) in arrival order, per source; rows take the newest value at or before
         # their own stamp when they are written, so coverage.csv does not depend on message timing
-        self.series = {'path_length_m': [], 'collisions': [], 'replans': [], 'scores': []}
+        self.series = {'path_length_m': [], 'collisions': [], 'replans': [], 'scores': [], 'recon': []}
         self.replans = 0
         self.path_length = 0.0
         self.last_pos = None
@@ -133,9 +143,16 @@ class ExperimentMonitor:
 
     def on_centers(self, msg):
         centers, _ = conversions.cloud_arrays(msg)
+        ns = conversions.stamp_ns(msg.header.stamp)
         s = self.scorer.score(centers)
+        recon = None
+        if ns % RECON_PERIOD == 0 and self.truth.targets:
+            mean = reconstruction.mean_over_targets(reconstruction.score_targets(centers, self.map_res, self.truth))
+            recon = {c: mean[k] for c, k in RECON_KEYS.items()}
         with self.lock:
-            self.series['scores'].append((conversions.stamp_ns(msg.header.stamp), s))
+            self.series['scores'].append((ns, s))
+            if recon is not None:
+                self.series['recon'].append((ns, recon))
 
     def on_coverage(self, msg):
         ns = conversions.stamp_ns(msg.header.stamp)
@@ -188,18 +205,42 @@ class ExperimentMonitor:
             return self.fail('octomap_server could not save the map: %s' % resp.message)
         centers = scoring.occupied_centers(scoring.read_tree(path))
         final = self.scorer.score(centers)
+        recon = self.write_reconstruction(centers)
         with self.lock:
             rows = self.filled_rows()
             last = rows[-1]
             last.update({k: final[k] for k in SCORES})
+            if recon['targets']:
+                mean = reconstruction.mean_over_targets(recon['targets'])
+                last.update({c: mean[k] for c, k in RECON_KEYS.items()})
             metrics = dict(last, collisions=self.collisions, path_length_m=self.path_length, replans=self.replans,
                            wall_s=wall, rtf=self.duration / max(wall, 1e-9),
-                           collision_events=list(self.collision_events))
+                           collision_events=list(self.collision_events), reconstruction=recon)
             metrics.pop('t')
             trail = np.array(self.trail).reshape(-1, 3)
         self.write_overview(centers, trail, rows)
         self.write('ok', '', metrics, rows)
         rospy.signal_shutdown('trial complete')
+
+    def write_reconstruction(self, centers):
+        """reconstruction.ply (the mesh of the saved map), targets/<name>.ply (its part at each target)
+        and their Tanks-and-Temples scores for summary.json. A mesh that cannot be written is logged
+        and scored anyway; the scores are results, the files are for viewing."""
+        mesh = reconstruction.mesh_from_voxels(centers, self.map_res)
+        out = {'world': reconstruction.scores(reconstruction.sample(mesh, self.truth.density), self.truth.points),
+               'targets': {}, 'faces': int(len(mesh.faces))}
+        files = [('reconstruction.ply', mesh)]
+        for name, (lo, hi, pts) in self.truth.targets.items():
+            part = reconstruction.crop(mesh, lo, hi)
+            out['targets'][name] = reconstruction.scores(reconstruction.sample(part, self.truth.density), pts)
+            files.append((os.path.join('targets', name + '.ply'), part))
+        try:
+            for rel, m in files:
+                os.makedirs(os.path.dirname(os.path.join(self.out, rel)), exist_ok=True)
+                trial.write_atomic(os.path.join(self.out, rel), reconstruction.ply_bytes(m))
+        except (OSError, ValueError) as e:
+            rospy.logwarn('experiment_monitor: the reconstruction mesh was not written: %s', e)
+        return out
 
     def write_overview(self, centers, trail, rows):
         """overview.png: the map from above and the side, trail, targets, curves (a picture only: a
@@ -227,11 +268,14 @@ class ExperimentMonitor:
         out = []
         for row in self.rows:
             r = {'t': row['t'], 'mesh_coverage': row['mesh_coverage'], 'cell_coverage': row['cell_coverage']}
-            for key, default in (('path_length_m', 0.0), ('collisions', 0), ('replans', 0), ('scores', None)):
+            for key, default in (('path_length_m', 0.0), ('collisions', 0), ('replans', 0), ('scores', None),
+                                 ('recon', None)):
                 i = bisect.bisect_right(stamps[key], row['ns'])
                 value = self.series[key][i - 1][1] if i else default
                 if key == 'scores':
                     r.update({k: (value or {}).get(k, 0.0) for k in SCORES})
+                elif key == 'recon':
+                    r.update(value or {})  # blank until the first (and in a world without targets)
                 else:
                     r[key] = value
             out.append(r)
