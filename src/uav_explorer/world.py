@@ -285,12 +285,16 @@ def _mesh_scale(path, where, raw, vertices, rpy):
     if 'size' not in raw:
         return np.ones(3)
     size = _vector(path, where + '.size', raw['size'], positive=True)
-    rot = geometry.rpy_to_matrix(rpy)
-    perm = np.abs(rot) > 0.999
+    # size is the extent along the object's own axes once stood up by roll and pitch, before its yaw:
+    # length along its heading, width across it, height (for yaw 0, the world axes). A tilt that is
+    # not a right angle has no such axes: refused.
+    tilt = geometry.rpy_to_matrix([rpy[0], rpy[1], 0.0])
+    perm = np.abs(tilt) > 0.999
     if not np.all(perm.sum(axis=0) == 1):
-        raise WorldError(path, where + '.size', 'a world-frame size needs rpy in multiples of pi/2; use scale')
+        raise WorldError(path, where + '.size', 'a size needs roll and pitch in multiples of pi/2 (the yaw may be '
+                         'anything): with a tilted mesh, which extent it means is ambiguous; use scale')
     extent = vertices.max(axis=0) - vertices.min(axis=0)
-    # world axis w takes mesh axis m where perm[w, m]
+    # upright axis w takes mesh axis m where perm[w, m]
     local_size = perm.T.astype(float) @ size
     return local_size / extent
 
@@ -311,6 +315,14 @@ def object_surface(obj):
         v, f = geometry.cylinder_mesh(obj['dims']['radius'], obj['dims']['height'], CYLINDER_SEGMENTS)
     else:
         v, f = geometry.sphere_mesh(obj['dims']['radius'], SPHERE_SUBDIVISIONS)
+    roll, pitch, yaw = obj['rpy']
+    if shape == 'mesh' and yaw != 0.0:
+        # a yawed mesh turns about the centre of its upright footprint, so `position` stays that
+        # centre at any heading (the box of the turned mesh would move with the yaw)
+        v = v @ geometry.rpy_to_matrix([roll, pitch, 0.0]).T
+        lo, hi = v.min(axis=0), v.max(axis=0)
+        v = (v - np.array([(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, lo[2]])) @ geometry.rpy_to_matrix([0, 0, yaw]).T
+        return Surface(obj['name'], v + obj['position'], f, obj['target'], shape)
     v = v @ geometry.rpy_to_matrix(obj['rpy']).T
     lo, hi = v.min(axis=0), v.max(axis=0)
     offset = obj['position'] - np.array([(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, lo[2]])

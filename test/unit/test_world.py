@@ -111,3 +111,23 @@ def test_a_mesh_next_to_the_world_file_is_found(tmp_path):
     w = world.load_world(path)
     lo, hi = [s for s in w.surfaces() if s.name == 'm'][0].aabb()
     np.testing.assert_allclose(hi - lo, [2, 2, 2])
+
+
+def test_a_sized_mesh_may_be_yawed_and_size_is_its_own_extent(tmp_path):
+    """size is the upright object's extent along its heading, across it and up; the yaw turns it
+    about its footprint's centre, which stays at position. A tilt that is not a right angle is refused."""
+    obj = '{name: duck, mesh: duck.obj, position: [5, 5, 0], rpy: [1.5708, 0, %s], size: [1.65, 1.15, 1.54]}'
+    base = 'name: t\nbounds: {min: [0,0,0], max: [10,10,5]}\nstart: [2,2,0]\nobjects:\n  - '
+    straight = world.load_world(write(tmp_path, base + obj % 0))
+    yaw = 0.7
+    turned = world.load_world(write(tmp_path, base + obj % yaw))
+    a = [s for s in straight.surfaces() if s.name == 'duck'][0].vertices
+    b = [s for s in turned.surfaces() if s.name == 'duck'][0].vertices
+    c, s = np.cos(yaw), np.sin(yaw)
+    expect = (a - [5, 5, 0]) @ np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]]).T + [5, 5, 0]
+    np.testing.assert_allclose(b, expect, atol=1e-9)  # the same duck, turned about its footprint's centre
+    lo, hi = a.min(0), a.max(0)
+    np.testing.assert_allclose(hi - lo, [1.65, 1.15, 1.54], atol=1e-6)
+    with pytest.raises(world.WorldError, match='roll and pitch in multiples of pi/2'):
+        world.load_world(write(tmp_path, base + '{name: duck, mesh: duck.obj, position: [5, 5, 0], '
+                                                'rpy: [1.2, 0, 0.3], size: [1.65, 1.15, 1.54]}'))
