@@ -12,7 +12,9 @@ p to the nearest sample of S,
 - precision(τ) = fraction of reconstruction samples with d(p, truth) <= τ,
 - recall(τ)    = fraction of true-surface samples with d(q, reconstruction) <= τ,
 - F(τ)         = 2 P R / (P + R) (0 when both are 0),
-- chamfer      = mean d(p, truth) + mean d(q, reconstruction) [m] (the sum of the two means).
+- chamfer      = mean d(p, truth) + mean d(q, reconstruction) [m] (the sum of the two means), over
+  at most CHAMFER_SAMPLES points of each side drawn with a fixed seed (P and R use every point; their
+  nearest-neighbour searches stop at the largest τ, which keeps a whole world's scores to seconds).
 
 τ = 0.05 and 0.10 m. A world's scores use every true surface inside its bounds; a target's use its
 own surfaces and its cropped mesh. An empty reconstruction scores 0 (and chamfer None).
@@ -31,6 +33,8 @@ TAUS = (0.05, 0.10)
 CROP_MARGIN = 0.10
 #: samples per m² on both sides (about 3 cm apart, under the smaller τ)
 DENSITY = 1000.0
+#: points per side for the chamfer distance (its unbounded searches are what costs)
+CHAMFER_SAMPLES = 20000
 
 
 def mesh_from_voxels(centers, res):
@@ -90,14 +94,19 @@ def scores(recon_points, truth_points, taus=TAUS):
             out.update({'precision_%s' % _cm(tau): 0.0, 'recall_%s' % _cm(tau): 0.0, 'fscore_%s' % _cm(tau): 0.0})
         out['chamfer_m'] = None
         return out
-    d_rt = cKDTree(truth_points).query(recon_points)[0]
-    d_tr = cKDTree(recon_points).query(truth_points)[0]
+    truth_tree, recon_tree = cKDTree(truth_points), cKDTree(recon_points)
+    bound = max(taus) + 2 * scoring.EPS  # farther is inf: only "within tau" matters here
+    d_rt = truth_tree.query(recon_points, distance_upper_bound=bound)[0]
+    d_tr = recon_tree.query(truth_points, distance_upper_bound=bound)[0]
     for tau in taus:
         p = float(np.mean(d_rt <= tau + scoring.EPS))
         r = float(np.mean(d_tr <= tau + scoring.EPS))
         out.update({'precision_%s' % _cm(tau): p, 'recall_%s' % _cm(tau): r,
                     'fscore_%s' % _cm(tau): 2 * p * r / (p + r) if p + r > 0 else 0.0})
-    out['chamfer_m'] = float(d_rt.mean() + d_tr.mean())
+    rng = np.random.default_rng(0)
+    sub_r = recon_points[rng.permutation(len(recon_points))[:CHAMFER_SAMPLES]]
+    sub_t = truth_points[rng.permutation(len(truth_points))[:CHAMFER_SAMPLES]]
+    out['chamfer_m'] = float(truth_tree.query(sub_r)[0].mean() + recon_tree.query(sub_t)[0].mean())
     return out
 
 
