@@ -3,6 +3,7 @@
   <arg name="world" default="single_target"/>
   <arg name="strategy" default="frontier_random" doc="a registered strategy (the README's parameter table lists their blocks) or module:Class"/>
   <arg name="seed" default="0"/>
+  <arg name="nbv_params" default="" doc="a YAML file of nbv_planner parameters loaded over config/nbv_planner.yaml (say a strategy's block)"/>
 
   <node pkg="uav_explorer" type="astar_planner" name="astar_planner" output="screen" required="true">
     <rosparam command="load" file="$(find uav_explorer)/config/astar_planner.yaml"/>
@@ -10,6 +11,7 @@
 
   <node pkg="uav_explorer" type="nbv_planner" name="nbv_planner" output="screen" required="true">
     <rosparam command="load" file="$(find uav_explorer)/config/nbv_planner.yaml"/>
+    <rosparam if="$(eval arg('nbv_params') != '')" command="load" file="$(arg nbv_params)"/>
     <param name="world" value="$(arg world)"/>
     <param name="strategy" value="$(arg strategy)"/>
     <param name="seed" value="$(arg seed)"/>

@@ -123,7 +123,7 @@ def read_block(cls, get_value, defaults):
     Raises:
         params.ParamError: naming ``~<block>/<param>``.
     """
-    spec = params_mod.Spec(block_name(cls), block_spec(cls))
+    spec = params_mod.Spec('nbv_planner', block_spec(cls))  # its defaults: nbv_planner's YAML, or the user's
     prefix = block_name(cls) + '/'
     return {k[len(prefix):]: v for k, v in spec.read(lambda n: get_value(n[len(prefix):]),
                                                      {prefix + k: v for k, v in defaults.items()}).items()}
