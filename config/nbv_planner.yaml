@@ -26,3 +26,15 @@ frontier_random:
   sigma: 1.0                 # [m] Gaussian noise on the scores
   mode: gaussian             # gaussian (the paper's text) or seed_code
   p_random: 0.3              # seed_code mode: probability of a random-walk step
+view_gain:                   # the information-gain view planner (uav_explorer.view_gain); fallback: frontier fits
+  heights: [1.0, 2.0]        # [m] above the floor: a 2-D scan plane sees a band, so two layers (a duck is
+                             # 1.54 m: the low plane cuts its body, the high one looks over it)
+  yaws: 8                    # 45 deg apart: the 90 deg blind sector means the heading matters
+  candidates: 40             # drawn per decision among the reachable Regions (cost grows linearly)
+  max_cost: 12.0             # [m] of path: beyond, exp(-lam * cost) < 5 % anyway
+  lam: 0.25                  # [1/m]: 4 m of path divide the gain by e (NBVP uses 0.25-0.5)
+  yaw_cost: 0.5              # [m/rad]: a half turn costs like 1.6 m of path (at 1 rad/s vs ~1.5 m/s)
+  surface_weight: 4.0        # an Unknown Cell touching an Occupied one: the surface still to reconstruct
+  rays: 180                  # 2 deg bins round the circle; the Hokuyo's 0.25 deg are wasted on gain
+  gain_range: 8.0            # [m]: the rooms are 10-25 m; far Cells are seen at a grazing density
+  min_gain: 5.0              # Cells; below, nothing worth a flight: the fallback takes over

@@ -47,6 +47,7 @@ def register(name):
 
 def _builtin():
     importlib.import_module('uav_explorer.nbv')  # registers the paper's four
+    importlib.import_module('uav_explorer.view_gain')  # and the gain-based view planner
 
 
 def names():
