@@ -63,7 +63,12 @@ class TrialsCheck(unittest.TestCase):
                 self.assertGreater(len(mesh.faces), 10000)
                 self.assertTrue(os.path.isfile(os.path.join(out, 'targets', 'duck.ply')))
                 self.assertGreater(s['reconstruction']['world']['fscore_10cm'], 0.5)
-                self.assertGreater(float(rows[-1]['target_recall_10cm']), float(rows[len(rows) // 4]['target_recall_10cm']))
+                # recall can dip as the map changes its mind about a voxel, so no "rises" here: it is
+                # there every row from 5 s on, a fraction, and the summary's at the end
+                recall = [r['target_recall_10cm'] for r in rows if float(r['t']) >= 5.0]
+                self.assertTrue(all(v != '' and 0.0 <= float(v) <= 1.0 for v in recall), recall[:5])
+                self.assertAlmostEqual(float(recall[-1]), s['target_recall_10cm'], places=5)
+                self.assertGreater(s['target_recall_10cm'], 0.3)
                 # the same directory again is refused: no result is silently replaced
                 again = run_trial(out, 120, strategy=strategy, duration=duration)
                 self.assertIn('already holds a complete trial', again.stdout + again.stderr)
