@@ -126,7 +126,7 @@ class Truth:
 
     def __init__(self, world, density=DENSITY, seed=0):
         self.density = float(density)
-        self.points, target, owner = scoring.sample_surfaces(world, density, seed)
+        self.points, _, owner = scoring.sample_surfaces(world, density, seed)
         surfaces = world.surfaces()
         self.targets = {}
         for i, s in enumerate(surfaces):

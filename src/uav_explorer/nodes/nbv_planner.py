@@ -205,8 +205,7 @@ class NbvPlanner:
     def decide(self, msg, ns):
         """Returns the stamp of a plan published for this grid, or None."""
         pos, yaw = self.pose(msg.header.stamp)
-        status, front, inflated, _, _ = conversions.region_grid_arrays(msg)
-        origin, res = np.array([msg.origin.x, msg.origin.y, msg.origin.z]), msg.resolution
+        status, front, inflated, origin, res = conversions.region_grid_arrays(msg)
         fields = self.view_fields(ns)
         step = self.explorer.step(ns, pos, status, front, inflated, origin, res, yaw=yaw, **fields)
         if step.replanned:
