@@ -1,5 +1,6 @@
 """The `experiment_monitor` node: records a trial and ends it at `duration` of sim time."""
 import bisect
+import errno
 import json
 import os
 import platform
@@ -142,7 +143,11 @@ class ExperimentMonitor:
             self.series['replans'].append((conversions.stamp_ns(msg.header.stamp), msg.count))
 
     def on_centers(self, msg):
-        centers, _ = conversions.cloud_arrays(msg)
+        try:
+            centers, _ = conversions.cloud_arrays(msg)
+        except ValueError as e:
+            rospy.logwarn_throttle(5.0, 'experiment_monitor: occupied_cells skipped: %s' % e)
+            return
         ns = conversions.stamp_ns(msg.header.stamp)
         s = self.scorer.score(centers)
         recon = None
@@ -192,6 +197,25 @@ class ExperimentMonitor:
                 return
             time.sleep(0.1)
 
+    def path_length_at_end(self):
+        """[m] the path length over the states stamped up to `duration`. This node is not clocked,
+        so the sim's last states may still be on their way when the coverage has reached the end:
+        it waits for them (up to ~service_timeout of wall time) rather than take the running sum of
+        whatever has arrived, which made the last bits of the summary's path_length_m depend on the
+        machine's timing."""
+        deadline = time.monotonic() + self.service_timeout
+        while not rospy.is_shutdown():
+            with self.lock:
+                series = self.series['path_length_m']
+                if (series and series[-1][0] >= self.end_ns) or time.monotonic() > deadline:
+                    i = bisect.bisect_right([ns for ns, _ in series], self.end_ns)
+                    if not (series and series[-1][0] >= self.end_ns):
+                        rospy.logwarn('experiment_monitor: the state at t=%.2f s did not come; path length '
+                                      'up to the last one', self.duration)
+                    return series[i - 1][1] if i else 0.0
+            time.sleep(0.01)
+        return self.path_length
+
     def finish(self):
         wall = time.monotonic() - (self.wall_start or time.monotonic())
         path = os.path.join(self.out, 'map.bt')
@@ -202,9 +226,15 @@ class ExperimentMonitor:
         except (rospy.ROSException, rospy.ServiceException) as e:
             return self.fail('could not ask octomap_server to save the map: %s' % e)
         if not resp.success:
-            return self.fail('octomap_server could not save the map: %s' % resp.message)
-        centers = scoring.occupied_centers(scoring.read_tree(path))
+            full = resp.message.startswith('disk full: ')
+            return self.fail('%soctomap_server could not save the map: %s'
+                             % ('disk full: ' if full else '', resp.message[len('disk full: '):] if full else resp.message))
+        try:
+            centers = scoring.occupied_centers(scoring.read_tree(path))
+        except (OSError, ValueError) as e:
+            return self.fail('the saved map cannot be read back: %s' % e)
         final = self.scorer.score(centers)
+        path_length = self.path_length_at_end()
         recon = self.write_reconstruction(centers)
         with self.lock:
             rows = self.filled_rows()
@@ -213,7 +243,7 @@ class ExperimentMonitor:
             if recon['targets']:
                 mean = reconstruction.mean_over_targets(recon['targets'])
                 last.update({c: mean[k] for c, k in RECON_KEYS.items()})
-            metrics = dict(last, collisions=self.collisions, path_length_m=self.path_length, replans=self.replans,
+            metrics = dict(last, collisions=self.collisions, path_length_m=path_length, replans=self.replans,
                            wall_s=wall, rtf=self.duration / max(wall, 1e-9),
                            collision_events=list(self.collision_events), reconstruction=recon)
             metrics.pop('t')
@@ -286,8 +316,20 @@ class ExperimentMonitor:
             return
         self.finished = True
         summary = trial.summary(status, reason, self.info, metrics)
-        trial.write_atomic(os.path.join(self.out, 'coverage.csv'), trial.csv_text(rows))
-        trial.write_atomic(os.path.join(self.out, 'summary.json'), json.dumps(summary, indent=2) + '\n')
+        try:
+            trial.write_atomic(os.path.join(self.out, 'coverage.csv'), trial.csv_text(rows))
+            trial.write_atomic(os.path.join(self.out, 'summary.json'), json.dumps(summary, indent=2) + '\n')
+        except OSError as e:
+            # the summary must not say ok without its curve: a failed one, if even that fits
+            full = e.errno in (errno.ENOSPC, errno.EDQUOT)
+            summary = trial.summary('failed', '%scannot write the results in %s: %s%s' % (
+                'disk full: ' if full else '', self.out, e, ' (the trial had %s: %s)' % (status, reason)
+                if reason else ''), self.info, metrics)
+            status = 'failed'
+            try:
+                trial.write_atomic(os.path.join(self.out, 'summary.json'), json.dumps(summary, indent=2) + '\n')
+            except OSError as e2:
+                rospy.logfatal('experiment_monitor: no summary written: %s', e2)
         rospy.loginfo('experiment_monitor: %s; results in %s', status, self.out)
         print('TRIAL %s %s' % (status.upper(), json.dumps(summary)), flush=True)
 
