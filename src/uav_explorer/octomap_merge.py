@@ -304,6 +304,17 @@ class MergedInserter:
             v[known & ~occupied] = np.float32(tree.getClampingThresMinLog())
         return ok
 
+    def binary(self):
+        """The map as the bytes of a ``.bt`` file (its maximum-likelihood map, pruned), leaving the
+        live tree and its log-odds as they are: octomap's writeBinary of a copy made in memory
+        from the full tree (no temporary file)."""
+        self.flush()
+        copy = type(self.tree).read(self.tree.write())
+        data = copy.writeBinary() if copy is not None else None
+        if not data:
+            raise ValueError('the OctoMap library could not encode the map')
+        return data
+
     def clear_box(self, lo, hi):
         """Sets every known voxel whose centre lies in [lo, hi] free (clamped minimum), in the tree
         and the mirror (the ``~clear_bbx`` service). Returns the number of voxels cleared."""

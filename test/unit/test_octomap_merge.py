@@ -152,6 +152,20 @@ def test_saving_a_bt_keeps_the_mirror_in_step(tmp_path):
     assert inserter.save(str(tmp_path / 'map.ot'))
 
 
+def test_binary_is_the_bt_file_of_a_copy_and_leaves_the_live_map_alone(tmp_path):
+    # what octomap_server used to save: the full tree to a file, read back, writeBinary of that copy
+    tree, inserter = merged_tree(random_scans(6, seed=5), batch=4)
+    before = leaves(tree)
+    assert inserter.save(str(tmp_path / 'full.ot'))
+    copy = scoring.read_tree(str(tmp_path / 'full.ot'))
+    assert copy.writeBinary(str(tmp_path / 'copy.bt').encode())
+    data = inserter.binary()
+    assert data == (tmp_path / 'copy.bt').read_bytes()
+    after = leaves(tree)
+    np.testing.assert_array_equal(after[0], before[0])
+    np.testing.assert_array_equal(after[1], before[1])  # still log-odds, not max-likelihood
+
+
 def voxel_value(tree, p):
     node = tree.search(np.asarray(p, dtype=np.float64))
     try:

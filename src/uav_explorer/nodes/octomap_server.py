@@ -1,6 +1,6 @@
 """The `octomap_server` node: octomap_server's interface, in Python over the OctoMap library."""
+import errno
 import os
-import tempfile
 import threading
 
 import numpy as np
@@ -14,7 +14,7 @@ from std_msgs.msg import ColorRGBA
 from std_srvs.srv import Empty, EmptyResponse
 from visualization_msgs.msg import Marker, MarkerArray
 
-from uav_explorer import conversions, geometry, lidar, mapviz, scoring
+from uav_explorer import conversions, geometry, lidar, mapviz, trial
 from uav_explorer.nodes.common import (Acknowledger, fatal, init_node, load_world_or_exit, lookup_transform,
                                       read_params, tf_inputs)
 from uav_explorer.params import Param, Spec, between, non_negative, positive, probability, vector3
@@ -247,32 +247,27 @@ class OctomapServer:
             return self.save(req)
 
     def save(self, req):
+        """Writes the map as a .bt file: encoded in memory, written atomically, then read back and
+        compared, so a full disk or a short write is a failure with the reason, never a map that
+        looks saved."""
         path = os.path.abspath(os.path.expanduser(req.path))
         folder = os.path.dirname(path)
         if not req.path or not os.path.isdir(folder):
             return SaveMapResponse(False, 'cannot save to %r: no such directory %s' % (req.path, folder))
         try:
-            fd, tmp = tempfile.mkstemp(prefix='.map-', suffix='.bt', dir=folder)
-            os.close(fd)
-        except OSError as e:
-            return SaveMapResponse(False, 'cannot write in %s: %s' % (folder, e))
-        full = tmp[:-3] + '.ot'
-        try:
-            # writeBinary turns a tree into its max-likelihood map in place; the live map keeps its
-            # log-odds by writing the full tree and converting a copy.
-            if not self.inserter.save(full):
-                raise OSError('the OctoMap library could not write the file')
-            copy = scoring.read_tree(full)
-            if not copy.writeBinary(tmp.encode()):
-                raise OSError('the OctoMap library could not write the file')
-            os.chmod(tmp, 0o644)  # mkstemp made it 0600
-            os.replace(tmp, path)
-        except (OSError, ValueError) as e:
+            data = self.inserter.binary()
+        except ValueError as e:
             return SaveMapResponse(False, 'cannot save %s: %s' % (path, e))
-        finally:
-            for f in (tmp, full):
-                if os.path.exists(f):
-                    os.unlink(f)
+        try:
+            trial.write_atomic(path, data)
+            with open(path, 'rb') as f:
+                back = f.read()
+            if back != data:
+                raise OSError('read back %d bytes of the %d written' % (len(back), len(data)))
+        except OSError as e:
+            full = e.errno in (errno.ENOSPC, errno.EDQUOT)
+            return SaveMapResponse(False, '%scannot save %s (%d bytes): %s' % ('disk full: ' if full else '',
+                                                                             path, len(data), e))
         rospy.loginfo('octomap_server: map saved to %s (%d leaves)', path, self.tree.getNumLeafNodes())
         if self.handled_ns >= 0 and self.listened(self.marker_pub):  # the final map, e.g. for a bag
             self.marker_pub.publish(self.markers(conversions.header(self.handled_ns, self.frame_id),
