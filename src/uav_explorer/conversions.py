@@ -107,6 +107,25 @@ def scan_ranges(msg):
     return np.asarray(msg.ranges, dtype=np.float64)
 
 
+def scan_problem(msg):
+    """Why a LaserScan cannot be used (str), or None: no ranges, a non-finite angle increment or
+    limits, range_max <= 0, or a number of ranges that is not the number of its angles (angle_min to
+    angle_max in steps of angle_increment)."""
+    n = len(msg.ranges)
+    if n == 0:
+        return 'empty scan'
+    if not all(np.isfinite([msg.angle_min, msg.angle_max, msg.angle_increment])) or msg.angle_increment == 0:
+        return 'malformed angles (angle_min %g, angle_max %g, angle_increment %g)' % (
+            msg.angle_min, msg.angle_max, msg.angle_increment)
+    if not msg.range_max > 0:
+        return 'range_max %g is not > 0' % msg.range_max
+    beams = int(round((msg.angle_max - msg.angle_min) / msg.angle_increment)) + 1
+    if beams != n:
+        return '%d ranges for %d angles (angle_min %g to angle_max %g by %g)' % (
+            n, beams, msg.angle_min, msg.angle_max, msg.angle_increment)
+    return None
+
+
 def cloud(ns, frame_id, points, returned):
     """PointCloud2 with CLOUD_FIELDS.
 
@@ -130,7 +149,8 @@ def cloud_arrays(msg):
         (an ordinary cloud of hits, as a real octomap_server would get).
 
     Raises:
-        ValueError: no x/y/z float fields, or a data size that does not match the header.
+        ValueError: no x/y/z fields, a field of an unknown datatype, or a data size that does not
+            match the header.
     """
     n = msg.width * msg.height
     if len(msg.data) < n * msg.point_step:
@@ -140,6 +160,10 @@ def cloud_arrays(msg):
         raise ValueError('cloud has no x, y, z fields (has %s)' % ', '.join(sorted(fields)))
     order = '>' if msg.is_bigendian else '<'
     names = [k for k in ('x', 'y', 'z', 'ret') if k in fields]
+    for k in names:
+        if fields[k].datatype not in _DTYPES:
+            raise ValueError('cloud field %s has datatype %r, not a sensor_msgs/PointField type (1 to 8)'
+                             % (k, fields[k].datatype))
     dtype = np.dtype({'names': names, 'formats': [order + _DTYPES[fields[k].datatype] for k in names],
                       'offsets': [fields[k].offset for k in names], 'itemsize': msg.point_step})
     rows = np.frombuffer(msg.data, dtype=dtype, count=n)

@@ -50,6 +50,28 @@ def test_a_truncated_or_fieldless_cloud_is_refused_with_the_reason():
         conversions.cloud_arrays(msg)
 
 
+def test_a_cloud_field_of_an_unknown_datatype_is_refused_naming_it():
+    msg = conversions.cloud(0, 'world', np.zeros((10, 3)), np.ones(10, bool))
+    msg.fields = list(msg.fields)
+    msg.fields[1] = PointField('y', 4, 99, 1)
+    with pytest.raises(ValueError, match='field y has datatype 99'):
+        conversions.cloud_arrays(msg)
+
+
+def test_a_scan_whose_ranges_do_not_match_its_angles_is_named():
+    ranges = np.ones(1081, dtype=np.float32)
+    good = conversions.laser_scan(0, 'laser0_frame', ranges, -2.3562, 0.004363, 0.2, 30.0, 0.025)
+    assert conversions.scan_problem(good) is None
+    short = conversions.laser_scan(0, 'laser0_frame', ranges, -2.3562, 0.004363, 0.2, 30.0, 0.025)
+    short.ranges = short.ranges[:1000]
+    assert conversions.scan_problem(short).startswith('1000 ranges for 1081 angles')
+    for field, value, expect in (('angle_increment', float('nan'), 'malformed angles'),
+                                 ('range_max', 0.0, 'range_max'), ('ranges', [], 'empty')):
+        bad = conversions.laser_scan(0, 'laser0_frame', ranges, -2.3562, 0.004363, 0.2, 30.0, 0.025)
+        setattr(bad, field, value)
+        assert expect in conversions.scan_problem(bad)
+
+
 def test_transform_matrix_round_trip_including_the_roll_pi_mount():
     for rpy in ([math.pi, 0, 0], [0.1, -0.4, 2.0], [0, 0, 0]):
         t = np.eye(4)

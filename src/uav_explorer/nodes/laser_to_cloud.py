@@ -73,9 +73,10 @@ class LaserToCloud:
 
     def convert(self, msg):
         """Returns: the cloud of one scan, or None if it must be skipped."""
+        problem = conversions.scan_problem(msg)
+        if problem:
+            return self.skip(msg, problem)
         ranges = conversions.scan_ranges(msg)
-        if len(ranges) == 0 or not np.isfinite(msg.angle_increment) or msg.range_max <= 0:
-            return self.skip(msg, 'empty or malformed scan')
         try:
             tf = lookup_transform(self.buffer, self.frame_id, msg.header.frame_id, msg.header.stamp, self.tf_timeout)
         except tf2_ros.TransformException as e:
