@@ -14,7 +14,7 @@ help:
 	@echo "make demo   one full trial, headless (set-up first if needed)"
 	@echo "make test   every unit test and rostest (set-up first if needed)"
 	@echo "make setup  Debian packages, venv, catkin workspace (idempotent)"
-	@echo "make run ARGS='world:=... strategy:=... seed:=... duration:=... out:=...'"
+	@echo "make run ARGS='world:=... strategy:=... seed:=... duration:=... out:=...' (exit 0 only for an ok trial)"
 	@echo "make bench  the benchmarks under bench/"
 	@echo "make profile  where one 570 s trial's CPU goes (per process, py-spy's top functions)"
 
@@ -54,7 +54,7 @@ build: venv
 DEMO_OUT := $(TOP)/results/demo
 demo: setup
 	@echo "demo: one trial (single_target, frontier_random, seed 0, 570 s of sim time), headless"
-	@mkdir -p $(TOP)/results; $(ENV) start=$$(date +%s); roslaunch uav_explorer experiment.launch out:=$(DEMO_OUT) overwrite:=true $(ARGS) \
+	@mkdir -p $(TOP)/results; $(ENV) start=$$(date +%s); rosrun uav_explorer trial out:=$(DEMO_OUT) overwrite:=true $(ARGS) \
 	  2>&1 | tee $(DEMO_OUT).log | sed -u -n 's/.*\]: progress: /demo: /p' || true; \
 	  echo "demo: wall time $$(( $$(date +%s) - start )) s (log: $(DEMO_OUT).log)"; \
 	  if [ -f $(DEMO_OUT)/summary.json ]; then cat $(DEMO_OUT)/summary.json; \
@@ -72,8 +72,10 @@ unit: setup
 rostest: setup
 	@$(ENV) bash $(TOP)/test/run_all.sh --rostest-only
 
+# the trial command: experiment.launch, refused before it starts on a bad argument, and an exit
+# code a script can trust (0 ok, 1 failed, 2 refused, 130 stopped)
 run: setup
-	@$(ENV) roslaunch uav_explorer experiment.launch $(ARGS)
+	@$(ENV) rosrun uav_explorer trial $(ARGS)
 
 sweep: setup
 	@$(ENV) rosrun uav_explorer sweep $(ARGS)

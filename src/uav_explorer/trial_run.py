@@ -1,0 +1,457 @@
+"""One trial as a command that a script can trust: ``rosrun uav_explorer trial world:=... seed:=...``.
+
+``roslaunch uav_explorer experiment.launch`` exits 0 whatever became of the trial, and a node that
+dies takes the trial down with a summary that only says "interrupted". This command runs the same
+launch file and adds what a user's script (and the sweep) needs:
+
+- **Refused before anything runs**, by name, exit code 2: an unknown world or strategy, a seed that
+  is not a non-negative integer, a duration that is not a positive number of seconds, a boolean that
+  is not true/false, an ``out`` that holds a complete trial (without ``overwrite:=true``) or that
+  another running trial owns.
+- **One owner per trial folder**: ``out/.lock`` is locked (flock) by this command and inherited by
+  roslaunch, so a second trial into the same folder is refused while any of them is alive; the
+  file names the owner (pid, host, start).
+- **A node that dies is a failure, named**: roslaunch's own "REQUIRED process [x] has died" line is
+  read from its output; the summary then says ``occupancy_grid died (exit -9) at t=16.75 s of 570 s``.
+  A killed experiment_monitor, which leaves no summary, gets one written here. Only a stop the user
+  asked for (Ctrl-C, SIGTERM, the sweep's own stop) keeps the monitor's "interrupted".
+- **Nothing outlives it**: it is the child subreaper of the trial (nodes that roslaunch started in
+  their own sessions are re-parented to it, not to PID 1), roslaunch dies with it
+  (``PR_SET_PDEATHSIG``), and whatever of the trial is left when roslaunch exits is killed. With
+  ``--die-with-parent`` it stops its trial when its own parent dies (the sweep's worker does that).
+- **Exit code**: 0 the trial is ok, 1 it failed, 2 refused, 130 stopped by the user.
+
+Every ``name:=value`` is passed on to experiment.launch. ROS-free apart from launching roslaunch.
+"""
+import argparse
+import ctypes
+import errno
+import fcntl
+import json
+import math
+import os
+import re
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import threading
+import time
+
+import yaml
+
+from uav_explorer import trial as trial_dir
+
+#: prctl(2) options
+PR_SET_PDEATHSIG = 1
+PR_SET_CHILD_SUBREAPER = 36
+#: roslaunch's own words (roslaunch/pmon.py, nodeprocess.py)
+REQUIRED_DIED = re.compile(r'REQUIRED process \[(?P<name>[^\]]+)\] has died!')
+DIED = re.compile(r'process has died \[pid (?P<pid>\d+), exit code (?P<code>-?\d+)')
+CLEAN = 'process has finished cleanly'
+OPTIONAL_DIED = re.compile(r'^\[(?P<name>[^\]]+)\] process has died \[pid \d+, exit code (?P<code>-?\d+)')
+INTERRUPTED_AT = re.compile(r'interrupted at t=(?P<t>[0-9.]+) s')
+PROGRESS_AT = re.compile(r'progress: t=(?P<t>[0-9.]+)/')
+#: launch arguments that are booleans
+BOOLEANS = ('overwrite', 'gui', 'rviz', 'record')
+#: [s] wall time roslaunch gets to stop its nodes after our SIGINT before we kill what is left
+STOP_GRACE = 25.0
+#: the environment variable every process of a trial carries (tests find strays by it)
+MARK = 'UAV_EXPLORER_TRIAL'
+
+EXIT_OK, EXIT_FAILED, EXIT_REFUSED, EXIT_STOPPED = 0, 1, 2, 130
+
+
+class Refused(ValueError):
+    """The trial was refused before anything ran; the message names the argument and why."""
+
+
+def _prctl(option, value):
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        return libc.prctl(option, value, 0, 0, 0) == 0
+    except (OSError, AttributeError):
+        return False
+
+
+def die_with_parent(sig=signal.SIGTERM):
+    """Asks the kernel to send `sig` to this process when its parent dies (Linux; False elsewhere)."""
+    return _prctl(PR_SET_PDEATHSIG, int(sig))
+
+
+def free_port():
+    """A TCP port nobody listens on now (for a private ROS master)."""
+    with socket.socket() as s:
+        s.bind(('127.0.0.1', 0))
+        return s.getsockname()[1]
+
+
+def parse_args(items):
+    """``name:=value`` items as an ordered dict; raises Refused on anything else."""
+    out = {}
+    for item in items:
+        name, sep, value = item.partition(':=')
+        if not sep or not name:
+            raise Refused('%r: expected name:=value (as roslaunch takes them)' % item)
+        out[name] = value
+    return out
+
+
+def check_args(args):
+    """Checks the launch arguments of experiment.launch; returns them with defaults filled in.
+
+    The checks are the nodes' own (their PARAMS), so a value refused here is one a node would refuse.
+
+    Raises:
+        Refused: the first bad argument, named.
+    """
+    from uav_explorer import registry
+    from uav_explorer.nodes.experiment_monitor import PARAMS as MONITOR
+    from uav_explorer.params import ParamError
+    from uav_explorer.world import WorldError, load_world, world_names
+    a = dict(args)
+    a.setdefault('world', 'single_target')
+    a.setdefault('strategy', 'frontier_random')
+    a.setdefault('seed', '0')
+    a.setdefault('duration', '570')
+    a.setdefault('out', 'results/trial')
+    for name in ('seed', 'duration'):
+        raw = a[name]
+        try:
+            value = yaml.safe_load(raw) if raw.strip() else raw
+        except yaml.YAMLError:
+            value = raw
+        try:
+            MONITOR.by_name[name].convert(value)
+        except ParamError as e:
+            raise Refused('%s:=%s: %s' % (name, raw, str(e).split(': ', 1)[1]))
+        if name == 'duration' and not math.isfinite(float(value)):
+            raise Refused('duration:=%s: must be a finite number of sim seconds' % raw)
+    for name in BOOLEANS:
+        if name in a and a[name].strip().lower() not in ('true', 'false', '1', '0'):
+            raise Refused('%s:=%s: expected true or false' % (name, a[name]))
+    try:
+        load_world(a['world'])
+    except WorldError as e:
+        raise Refused('world:=%s: %s' % (a['world'], e))
+    except (OSError, ValueError) as e:
+        raise Refused('world:=%s: unknown world (%s); valid names: %s'
+                      % (a['world'], e, ', '.join(world_names())))
+    try:
+        registry.get(a['strategy'])
+    except registry.StrategyError as e:
+        raise Refused('strategy:=%s: %s' % (a['strategy'], e))
+    if 'nbv_params' in a and a['nbv_params'] and not os.path.isfile(a['nbv_params']):
+        raise Refused('nbv_params:=%s: no such file' % a['nbv_params'])
+    return a
+
+
+class Owner:
+    """The lock that makes one running trial the owner of its folder.
+
+    Raises (from the constructor):
+        Refused: another live trial holds it (naming its pid, host and start), or the folder holds a
+            complete trial and overwrite is False, or the folder cannot be written.
+    """
+
+    def __init__(self, folder, overwrite):
+        try:
+            os.makedirs(folder, exist_ok=True)
+            self.fd = os.open(os.path.join(folder, '.lock'), os.O_RDWR | os.O_CREAT, 0o644)
+        except OSError as e:
+            raise Refused('out:=%s: cannot write there: %s' % (folder, e.strerror or e))
+        try:
+            fcntl.flock(self.fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            who = os.pread(self.fd, 4096, 0).decode('utf-8', 'replace').strip() or 'unknown'
+            os.close(self.fd)
+            raise Refused('out:=%s: another trial is running into this folder (%s); wait for it or stop it'
+                          % (folder, who))
+        if trial_dir.is_complete(folder) and not overwrite:
+            self.release()
+            raise Refused('out:=%s: already holds a complete trial (summary.json status ok); pass '
+                          'overwrite:=true to replace it' % folder)
+        os.ftruncate(self.fd, 0)
+        os.pwrite(self.fd, ('pid %d on %s since %s\n' % (os.getpid(), socket.gethostname(),
+                                                         time.strftime('%Y-%m-%d %H:%M:%S'))).encode(), 0)
+
+    def release(self):
+        if self.fd is not None:
+            os.close(self.fd)
+            self.fd = None
+
+
+def descendants(root):
+    """The pids of every living descendant of `root` (from /proc), deepest last."""
+    children = {}
+    for entry in os.listdir('/proc'):
+        if not entry.isdigit():
+            continue
+        try:
+            with open('/proc/%s/stat' % entry) as f:
+                stat = f.read()
+        except OSError:
+            continue
+        fields = stat[stat.rfind(')') + 2:].split()
+        if fields[0] == 'Z':
+            continue
+        children.setdefault(int(fields[1]), []).append(int(entry))
+    out, todo = [], [root]
+    while todo:
+        pid = todo.pop()
+        for c in children.get(pid, ()):
+            out.append(c)
+            todo.append(c)
+    return out
+
+
+def marked(mark):
+    """The pids of every process whose environment carries ``UAV_EXPLORER_TRIAL=mark``."""
+    needle = ('%s=%s' % (MARK, mark)).encode()
+    out = []
+    for entry in os.listdir('/proc'):
+        if not entry.isdigit() or int(entry) == os.getpid():
+            continue
+        try:
+            with open('/proc/%s/environ' % entry, 'rb') as f:
+                if needle in f.read().split(b'\0'):
+                    out.append(int(entry))
+        except OSError:
+            continue
+    return out
+
+
+def kill_all(pids, sig):
+    for pid in pids:
+        try:
+            os.kill(pid, sig)
+        except (ProcessLookupError, PermissionError):
+            pass
+
+
+class Watch:
+    """Reads roslaunch's output: echoes it and remembers the first death and the last sim time."""
+
+    def __init__(self, stream, echo):
+        self.stream, self.echo = stream, echo
+        self.death = None           # (node name, exit code or None for exit 0)
+        self.t = None               # [s] the last sim time the monitor reported
+        self._pending = None
+        self.thread = threading.Thread(target=self.run, daemon=True)
+        self.thread.start()
+
+    def run(self):
+        for raw in iter(self.stream.readline, b''):
+            line = raw.decode('utf-8', 'replace')
+            try:
+                self.echo.write(line)
+                self.echo.flush()
+            except (OSError, ValueError):
+                pass
+            self.parse(line)
+
+    def parse(self, line):
+        m = PROGRESS_AT.search(line)
+        if m:
+            self.t = float(m.group('t'))
+        if self._pending is not None:
+            m = DIED.search(line)
+            if m or CLEAN in line:
+                if self.death is None:
+                    self.death = (self._pending, int(m.group('code')) if m else 0)
+                self._pending = None
+            return
+        m = REQUIRED_DIED.search(line)
+        if m:
+            self._pending = node_name(m.group('name'))
+            return
+        m = OPTIONAL_DIED.search(line)
+        if m and self.death is None and node_name(m.group('name')) != 'rviz':
+            self.death = (node_name(m.group('name')), int(m.group('code')))
+
+
+def node_name(process):
+    """roslaunch's process name (``occupancy_grid-5``) as the node's name."""
+    return re.sub(r'-\d+$', '', process)
+
+
+def verdict(summary, death, stopped, t, rc=None):
+    """The summary a trial ends with (None to keep what the monitor wrote) and the exit code.
+
+    Args:
+        summary (dict or None): what experiment_monitor wrote.
+        death ((str, int) or None): the first node roslaunch saw die, and its exit code.
+        stopped (bool): the user (or the sweep) asked the trial to stop.
+        t (float or None): [s] the last sim time reported.
+        rc (int or None): roslaunch's exit code.
+    """
+    if stopped and (summary is None or summary.get('status') != 'ok'):
+        return None, EXIT_STOPPED
+    if death is not None and death[0] != 'experiment_monitor':
+        if summary is not None and summary.get('status') == 'ok':
+            return None, EXIT_OK  # died after the trial was complete (while it shut down)
+        m = INTERRUPTED_AT.search(str((summary or {}).get('reason', '')))
+        when = float(m.group('t')) if m else t
+        reason = '%s died (exit %d) at %s' % (death[0], death[1],
+                                              't=%.2f s' % when if when is not None else 'an unknown time')
+        if m:
+            reason += str(summary['reason'])[m.end():]
+        out = dict(summary or {})
+        out.update(status='failed', reason=reason)
+        return out, EXIT_FAILED
+    if summary is None:
+        if death is not None:
+            reason = 'experiment_monitor died (exit %d)%s and wrote no summary' % (
+                death[1], ' at t=%.2f s' % t if t is not None else '')
+        else:
+            reason = 'roslaunch exited with %s and experiment_monitor wrote no summary' % rc
+        return {'status': 'failed', 'reason': reason}, EXIT_FAILED
+    return None, EXIT_OK if summary.get('status') == 'ok' else EXIT_FAILED
+
+
+class Run:
+    """One trial: roslaunch under this process, watched, stopped and cleaned up."""
+
+    def __init__(self, args, port=None, echo=None):
+        self.args = args
+        self.port = port
+        self.echo = echo or sys.stdout
+        self.stopped = False
+        self.proc = None
+
+    def command(self):
+        cmd = ['roslaunch']
+        if self.port:
+            cmd += ['-p', str(self.port)]
+        return cmd + ['uav_explorer', 'experiment.launch'] + ['%s:=%s' % kv for kv in self.args.items()]
+
+    def start(self):
+        env = dict(os.environ, PYTHONUNBUFFERED='1')
+        env.setdefault(MARK, '%s:%d' % (socket.gethostname(), os.getpid()))
+        if self.port:
+            env['ROS_MASTER_URI'] = 'http://127.0.0.1:%d' % self.port
+        _prctl(PR_SET_CHILD_SUBREAPER, 1)
+        self.proc = subprocess.Popen(self.command(), env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                     stdin=subprocess.DEVNULL, pass_fds=self.pass_fds,
+                                     preexec_fn=lambda: die_with_parent(signal.SIGTERM))
+        self.watch = Watch(self.proc.stdout, self.echo)
+
+    pass_fds = ()
+
+    def stop(self, *_):
+        """Asks roslaunch to shut the trial down (its own SIGINT handling); the rest is in wait()."""
+        self.stopped = True
+        if self.proc is not None and self.proc.poll() is None:
+            try:
+                self.proc.send_signal(signal.SIGINT)
+            except ProcessLookupError:
+                pass
+
+    def wait(self):
+        stop_at = None
+        while True:
+            try:
+                rc = self.proc.wait(0.5)
+                break
+            except subprocess.TimeoutExpired:
+                pass
+            if self.stopped and stop_at is None:
+                stop_at = time.monotonic() + STOP_GRACE
+            if stop_at is not None and time.monotonic() > stop_at:
+                kill_all(descendants(os.getpid()), signal.SIGKILL)
+        self.cleanup()
+        self.watch.thread.join(5)
+        return rc
+
+    def cleanup(self):
+        """Whatever of the trial is still alive once roslaunch has exited: SIGTERM, then SIGKILL."""
+        left = descendants(os.getpid())
+        if not left:
+            return
+        kill_all(left, signal.SIGTERM)
+        deadline = time.monotonic() + 5
+        while time.monotonic() < deadline and descendants(os.getpid()):
+            time.sleep(0.2)
+            self._reap()
+        kill_all(descendants(os.getpid()), signal.SIGKILL)
+        self._reap()
+
+    @staticmethod
+    def _reap():
+        while True:
+            try:
+                pid, _ = os.waitpid(-1, os.WNOHANG)
+            except ChildProcessError:
+                return
+            if pid == 0:
+                return
+
+
+def run(items, port=None, echo=None, err=None):
+    """Runs one trial; returns the exit code (see the module docstring)."""
+    err = err or sys.stderr
+    try:
+        args = check_args(parse_args(items))
+    except Refused as e:
+        err.write('trial: refused: %s\n' % e)
+        return EXIT_REFUSED
+    out = args['out'] if os.path.isabs(args['out']) else os.path.join(os.getcwd(), args['out'])
+    args['out'] = out
+    try:
+        owner = Owner(out, args.get('overwrite', 'false').lower() in ('true', '1'))
+    except Refused as e:
+        err.write('trial: refused: %s\n' % e)
+        return EXIT_REFUSED
+    r = Run(args, port=port if port != 0 else free_port(), echo=echo)
+    r.pass_fds = (owner.fd,)
+    old = {s: signal.signal(s, r.stop) for s in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)}
+    try:
+        r.start()
+        rc = r.wait()
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
+    summary = trial_dir.read_summary(out)
+    fixed, code = verdict(summary, r.watch.death, r.stopped, r.watch.t, rc)
+    if fixed is not None:
+        fixed.setdefault('roslaunch_exit', rc)
+        for k in ('world', 'strategy', 'seed', 'duration'):
+            fixed.setdefault(k, args[k] if k in ('world', 'strategy') else yaml.safe_load(args[k]))
+        try:
+            trial_dir.write_atomic(os.path.join(out, 'summary.json'), json.dumps(fixed, indent=2) + '\n')
+        except OSError as e:
+            err.write('trial: could not write %s: %s\n' % (os.path.join(out, 'summary.json'),
+                                                          'disk full' if e.errno == errno.ENOSPC else e))
+        err.write('trial: failed: %s\n' % fixed['reason'])
+    elif summary is not None and summary.get('status') != 'ok':
+        err.write('trial: %s: %s\n' % ('stopped' if code == EXIT_STOPPED else 'failed', summary.get('reason')))
+    owner.release()
+    return code
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog='trial', description=__doc__.split('\n\n')[0],
+                                 epilog='Exit code: 0 ok, 1 the trial failed, 2 refused, 130 stopped.')
+    ap.add_argument('--port', type=int, default=None,
+                    help='run the trial on its own ROS master on this port (0: a free one)')
+    ap.add_argument('--die-with-parent', action='store_true',
+                    help='stop the trial when the process that started this one dies')
+    ap.add_argument('--orphan-cleanup', metavar='DIR',
+                    help='with --die-with-parent: remove DIR at the end if the parent has died (nobody '
+                    'is left to collect the trial; a sweep worker passes its private folder)')
+    ap.add_argument('args', nargs='*', metavar='name:=value', help='experiment.launch arguments')
+    a = ap.parse_args(argv)
+    parent = os.getppid()
+    if a.die_with_parent:
+        die_with_parent(signal.SIGTERM)
+        if os.getppid() != parent:  # it died before the request took hold
+            return EXIT_STOPPED
+    code = run(a.args, port=a.port)
+    if a.die_with_parent and a.orphan_cleanup and os.getppid() != parent:
+        shutil.rmtree(a.orphan_cleanup, ignore_errors=True)
+    return code
+
+
+if __name__ == '__main__':
+    sys.exit(main())
