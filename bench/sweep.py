@@ -1,15 +1,21 @@
 #!/usr/bin/env python3
-"""Benchmark: the sweep's wall time and how it scales with --jobs.
+"""Benchmark: the sweep's wall time on Dask, and what the engine costs.
 
-Runs the same small sweep (single_target; random_walk, frontier; 2 seeds; 60 s of sim time: 4 trials)
-with --jobs 1 and with --jobs 2 into fresh directories, and prints each wall time, the speed-up over
-real time (sim seconds of all trials / wall seconds) and the jobs-2 / jobs-1 ratio. With ``--full
-DIR`` it prints that sweep's own record (sweep.json) instead: one line per run of the sweep command
-(jobs, trials finished, wall time; a run stopped by Ctrl-C also spent wall time on the trials it
-killed), then the total: trials, wall time, speed-up and the 80-trial projection. ``--compare`` runs
-the jobs comparison as well.
+Runs the same 8-trial sweep (single_target; random_walk, frontier; 4 seeds; 30 s of sim time) three
+ways into fresh directories and prints each wall time:
 
-Usage: bench/sweep.py [--duration 60] [--seeds 2] [--full DIR [--compare]]
+- ``pool``: the sweep before Dask (its own pool of subprocesses), from a checkout given with
+  ``--baseline DIR`` (set up with ``make setup``; a ``git worktree`` of the commit before the change);
+- ``embedded``: today's default, an embedded local Dask cluster, ``--jobs 2``;
+- ``cluster``: a ``dask scheduler`` and two ``dask worker --resources trial=1`` on this machine.
+
+For each it prints the ratio to the pool and the engine's overhead per trial (the extra wall time of
+the sweep over the pool's, divided by the rounds of 2 trials, against the pool's median trial wall;
+the target is < 5 %). With ``--full DIR`` it prints that sweep's own record (sweep.json) instead: one
+line per run of the sweep command (jobs, trials finished, wall time), then the total: trials, wall
+time, speed-up and the 80-trial projection.
+
+Usage: bench/sweep.py [--duration 30] [--seeds 4] [--baseline DIR] | --full DIR
 """
 import argparse
 import json
@@ -24,16 +30,51 @@ sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 from bench.machine import describe  # noqa: E402
 
 
-def run_sweep(out, jobs, duration, seeds):
+def run_sweep(out, duration, seeds, extra=(), env_sh=None):
+    """Wall time of one sweep, and the median wall of its trials (from its sweep.json)."""
+    cmd = ['rosrun', 'uav_explorer', 'sweep', '--worlds', 'single_target', '--strategies', 'random_walk',
+           'frontier', '--seeds', str(seeds), '--duration', '%g' % duration, '--out', out, '--no-report'] + list(extra)
+    if env_sh:  # another checkout: its own environment
+        cmd = ['bash', '-c', 'source %s && exec "$@"' % env_sh, 'sweep'] + cmd
+    env = dict(os.environ)
+    if env_sh:  # without this checkout's venv on PATH, so the other one's env.sh puts its own there
+        venv = os.environ.get('VIRTUAL_ENV', '')
+        env['PATH'] = ':'.join(p for p in env['PATH'].split(':') if not (venv and p.startswith(venv)))
     t0 = time.monotonic()
-    proc = subprocess.run(['rosrun', 'uav_explorer', 'sweep', '--worlds', 'single_target', '--strategies',
-                           'random_walk', 'frontier', '--seeds', str(seeds), '--duration', '%g' % duration,
-                           '--jobs', str(jobs), '--out', out, '--no-report'],
-                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, stdin=subprocess.DEVNULL)
+    proc = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, stdin=subprocess.DEVNULL,
+                          env=env)
     wall = time.monotonic() - t0
     if proc.returncode != 0:
-        sys.exit('bench/sweep: the sweep with --jobs %d failed:\n%s' % (jobs, proc.stdout[-3000:]))
-    return wall
+        sys.exit('bench/sweep: the sweep %s failed:\n%s' % (' '.join(extra), proc.stdout[-3000:]))
+    with open(os.path.join(out, 'sweep.json')) as f:
+        trials = [w for r in json.load(f)['runs'] for w in r['trial_wall_s']]
+    return wall, statistics.median(trials)
+
+
+class LocalDask:
+    """A dask scheduler and two workers (trial=1 each) on 127.0.0.1, in folders of their own."""
+
+    def __init__(self, root):
+        dask = os.path.join(os.path.dirname(sys.executable), 'dask')
+        self.file = os.path.join(root, 'scheduler.json')
+        self.procs = []
+        for i, args in enumerate([['scheduler', '--host', '127.0.0.1', '--port', '0', '--no-dashboard',
+                                   '--scheduler-file', self.file]] +
+                                 [['worker', '--scheduler-file', self.file, '--nthreads', '1', '--resources',
+                                   'trial=1', '--no-dashboard', '--host', '127.0.0.1']] * 2):
+            folder = os.path.join(root, 'proc%d' % i)
+            os.makedirs(folder)
+            self.procs.append(subprocess.Popen([dask] + args, cwd=folder, stdout=subprocess.DEVNULL,
+                                               stderr=subprocess.DEVNULL, start_new_session=True,
+                                               env=dict(os.environ, TMPDIR=folder)))
+            while i == 0 and not os.path.exists(self.file):
+                time.sleep(0.2)
+
+    def close(self):
+        for p in self.procs:
+            p.terminate()
+        for p in self.procs:
+            p.wait(30)
 
 
 def full_record(path):
@@ -60,26 +101,39 @@ def full_record(path):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument('--duration', type=float, default=60.0)
-    ap.add_argument('--seeds', type=int, default=2)
+    ap.add_argument('--duration', type=float, default=30.0)
+    ap.add_argument('--seeds', type=int, default=4)
+    ap.add_argument('--baseline', help='a set-up checkout of the sweep before Dask (its pool), to compare with')
     ap.add_argument('--full', help='a sweep directory whose sweep.json to report')
-    ap.add_argument('--compare', action='store_true', help='with --full: run the jobs comparison too')
     a = ap.parse_args()
     print(describe())
-    if a.full and not a.compare:
+    if a.full:
         full_record(a.full)
         return
     n = 2 * a.seeds
     root = tempfile.mkdtemp(prefix='uav_explorer_bench_sweep_')
-    walls = {}
-    for jobs in (1, 2):
-        walls[jobs] = run_sweep(os.path.join(root, 'jobs%d' % jobs), jobs, a.duration, a.seeds)
-        print('sweep of %d trials x %g s, --jobs %d: %.0f s wall, speed-up over real time %.2fx'
-              % (n, a.duration, jobs, walls[jobs], n * a.duration / walls[jobs]))
-    print('--jobs 2 vs --jobs 1: wall ratio %.2f (%.2fx faster) on %d cores'
-          % (walls[2] / walls[1], walls[1] / walls[2], os.cpu_count()))
-    if a.full:
-        full_record(a.full)
+    results = {}
+    if a.baseline:
+        results['pool'] = run_sweep(os.path.join(root, 'pool'), a.duration, a.seeds, ['--jobs', '2'],
+                                    env_sh=os.path.join(os.path.abspath(a.baseline), 'env.sh'))
+    results['embedded'] = run_sweep(os.path.join(root, 'embedded'), a.duration, a.seeds, ['--jobs', '2'])
+    cluster = LocalDask(os.path.join(root, 'cluster'))
+    try:
+        results['cluster'] = run_sweep(os.path.join(root, 'cluster_sweep'), a.duration, a.seeds,
+                                       ['--scheduler-file', cluster.file])
+    finally:
+        cluster.close()
+    base = results.get('pool')
+    for name, (wall, trial_wall) in results.items():
+        line = 'sweep of %d trials x %g s, %-8s (2 at a time): %.0f s wall, median trial %.1f s wall' % (
+            n, a.duration, name, wall, trial_wall)
+        if base and name != 'pool':
+            overhead = (wall - base[0]) / (n / 2.0)
+            line += '; %.3f x the pool, engine overhead %+.1f s per trial = %+.1f %% of a trial (target < 5 %%)' % (
+                wall / base[0], overhead, 100.0 * overhead / base[1])
+        print(line)
+    if not base:
+        print('(no --baseline checkout given: no comparison with the pool)')
 
 
 if __name__ == '__main__':

@@ -1,33 +1,54 @@
-"""Many trials, J at a time, resumable (the reproduction study): ``make sweep ARGS='...'``.
+"""Many trials, resumable, on a Dask cluster (the reproduction study): ``make sweep ARGS='...'``.
 
-Every world x strategy x seed trial runs through ``experiment.launch`` in its own process group, on
-its own ROS master port, with its own ROS_HOME (logs) under ``DIR/logs/``, so trials never see each
-other. A trial whose ``summary.json`` says ``ok`` for the same duration is never run again, so an
+Each world x strategy x seed trial is one Dask task (uav_explorer.sweep_task) that asks for the
+worker resource ``trial=1`` and runs the ``trial`` command (uav_explorer.trial_run) in a private
+folder of its worker, on its own ROS master port and ROS_HOME, so trials never see each other. By
+default the cluster is embedded and local (``--jobs J``: J trials at once); ``--scheduler
+tcp://HOST:PORT`` or ``--scheduler-file FILE`` sends the trials to a running cluster, whose workers
+were started with ``dask worker ADDRESS --resources trial=N``. No shared filesystem is assumed: a
+trial's folder and logs come back as bytes and are written into DIR (the trial folder replaced by one
+rename), then released from the cluster.
+
+A trial whose ``summary.json`` says ``ok`` for the same duration is never run again, so an
 interrupted sweep picks up where it stopped; a trial that fails is run once more and then reported
 (it keeps a ``summary.json`` with ``"status": "failed"`` and the reason, so it is never silently
-missing from the report). Ctrl-C stops the trials it started (and only those) and exits.
+missing from the report). A worker that dies has its trial run again elsewhere (Dask's own
+rescheduling); a trial's processes die with their worker. Ctrl-C (or SIGTERM, SIGHUP) sets the
+sweep's abort event: every worker stops its running trials, the queued ones are cancelled. A worker
+whose package version differs from the sweep's has its trials refused, with both versions named. A
+full disk stops the sweep cleanly, saying so.
 
 Usage::
 
     sweep --worlds single_target multiple_targets --strategies predefined random_walk frontier
           frontier_random --seeds 10 --duration 570 --jobs 2 --out results/reproduction
+    sweep ... --scheduler tcp://10.0.0.5:8786 --out results/reproduction
 
 The report (``uav_explorer.report``) is written into DIR at the end.
 """
 import argparse
+import errno
 import fcntl
+import io
 import json
 import os
+import shutil
 import signal
-import socket
-import subprocess
 import sys
+import tarfile
 import tempfile
 import time
+import uuid
 
 from uav_explorer import trial as trial_dir
 from uav_explorer import registry
+from uav_explorer.trial_run import free_port  # noqa: F401 (tests and benches take it from here)
 from uav_explorer.world import WorldError, load_world, world_names
+
+#: [s] to reach a scheduler given with --scheduler / --scheduler-file
+CONNECT_TIMEOUT = 10
+#: [s] for the running trials to stop after Ctrl-C (each stops its roslaunch) before they are cancelled
+STOP_WAIT = 60.0
 
 #: Settings that make two trials of the same world, strategy and seed comparable.
 SETTINGS = ('duration', 'record')
@@ -35,13 +56,6 @@ SETTINGS = ('duration', 'record')
 
 class SweepError(ValueError):
     """The sweep was refused before anything ran; the message says why."""
-
-
-def free_port():
-    """A TCP port nobody listens on now (for a private ROS master)."""
-    with socket.socket() as s:
-        s.bind(('127.0.0.1', 0))
-        return s.getsockname()[1]
 
 
 def world_key(world):
@@ -156,52 +170,68 @@ class Progress:
 
 
 class Trial:
+    """One trial of the sweep as the sweep sees it: where it goes, how often it was tried."""
+
     def __init__(self, out, world, strategy, seed, a):
         self.world, self.strategy, self.seed = world, strategy, seed
         self.dir = trial_path(out, world, strategy, seed)
         self.log_dir = os.path.join(out, 'logs', '%s_%s_%d' % (world_key(world), strategy, seed))
         self.a = a
         self.attempts = 0
-        self.proc = None
-        self.started = None
+        self.future = None
 
     @property
     def name(self):
         return '%s/%s/%d' % (world_key(self.world), self.strategy, self.seed)
 
-    def start(self):
-        self.attempts += 1
-        os.makedirs(self.log_dir, exist_ok=True)
-        port = free_port()
-        env = dict(os.environ, ROS_MASTER_URI='http://127.0.0.1:%d' % port, ROS_HOME=self.log_dir,
-                   ROS_LOG_DIR=os.path.join(self.log_dir, 'log'))
-        cmd = ['roslaunch', '-p', str(port), 'uav_explorer', 'experiment.launch',
-               'world:=' + self.world, 'strategy:=' + self.strategy, 'seed:=%d' % self.seed,
-               'duration:=%g' % self.a.duration, 'out:=' + os.path.abspath(self.dir), 'overwrite:=true',
-               'record:=%s' % ('true' if self.a.record else 'false')]
-        self.log = open(os.path.join(self.log_dir, 'roslaunch-attempt%d.log' % self.attempts), 'w')
-        self.proc = subprocess.Popen(cmd, env=env, stdout=self.log, stderr=subprocess.STDOUT,
-                                     stdin=subprocess.DEVNULL, start_new_session=True)
-        self.started = time.monotonic()
+    def spec(self):
+        return {'name': self.name, 'world': self.world, 'strategy': self.strategy, 'seed': self.seed,
+                'duration': float(self.a.duration), 'record': bool(self.a.record)}
 
-    def poll(self):
-        """None while running; else (ok, reason)."""
-        if self.proc.poll() is None:
-            if time.monotonic() - self.started > self.a.timeout:
-                self.stop()
-                return self.finish('no result after %g s wall (--timeout)' % self.a.timeout)
-            return None
-        return self.finish(None)
+    def write_result(self, tar):
+        """Writes what a worker sent back (the bytes of a tar of ``trial/`` and ``logs/``): the
+        trial folder replaced as a whole by one rename, the logs kept per attempt.
 
-    def finish(self, reason):
-        self.log.close()
+        Raises:
+            OSError: the sweep directory cannot be written (ENOSPC: the disk is full).
+        """
+        incoming = tempfile.mkdtemp(prefix='.incoming-', dir=self.a.out)
+        try:
+            with tarfile.open(fileobj=io.BytesIO(tar), mode='r:*') as archive:
+                members = archive.getmembers()
+                bad = [m.name for m in members if m.name.startswith('/') or '..' in m.name.split('/')
+                       or not (m.isfile() or m.isdir() or m.issym())]
+                if bad:
+                    raise ValueError('a worker sent an archive with unsafe paths: %s' % ', '.join(bad[:3]))
+                archive.extractall(incoming, members=members)
+            got = os.path.join(incoming, 'trial')
+            os.makedirs(got, exist_ok=True)
+            os.makedirs(os.path.dirname(self.dir), exist_ok=True)
+            old = None
+            if os.path.exists(self.dir):
+                old = os.path.join(self.a.out, '.old-%s' % os.path.basename(incoming))
+                os.rename(self.dir, old)
+            os.rename(got, self.dir)
+            logs = os.path.join(incoming, 'logs')
+            if os.path.isdir(logs):
+                dest = os.path.join(self.log_dir, 'attempt%d' % self.attempts)
+                os.makedirs(self.log_dir, exist_ok=True)
+                shutil.rmtree(dest, ignore_errors=True)
+                os.rename(logs, dest)
+            if old:
+                shutil.rmtree(old, ignore_errors=True)
+        finally:
+            shutil.rmtree(incoming, ignore_errors=True)
+
+    def verdict(self, result):
+        """(ok, reason) of a finished trial written into its folder."""
         s = trial_dir.read_summary(self.dir) or {}
-        if reason is None and is_done(s, self.a.duration):
+        if is_done(s, self.a.duration) and not result.get('reason'):
             return True, ''
-        if reason is None:
-            reason = s.get('reason') or ('roslaunch exited with %s and wrote no summary.json'
-                                         % self.proc.returncode)
-        reason = '%s (log: %s)' % (reason, os.path.relpath(self.log.name, self.a.out))
+        reason = result.get('reason') or s.get('reason') or (
+            'the trial command exited with %s and wrote no summary.json' % result.get('exit'))
+        where = os.path.join(os.path.relpath(self.log_dir, self.a.out), 'attempt%d' % self.attempts, 'trial.log')
+        reason = '%s (log: %s on %s)' % (reason, where, result.get('worker', '?'))
         self.write_failed(s, reason)
         return False, reason
 
@@ -212,20 +242,68 @@ class Trial:
                   'seed': self.seed, 'duration': float(self.a.duration), 'attempts': self.attempts})
         trial_dir.write_atomic(os.path.join(self.dir, 'summary.json'), json.dumps(s, indent=2) + '\n')
 
-    def stop(self):
-        """Stops this trial's process group: SIGINT (roslaunch's own shut-down), then harder."""
-        if self.proc is None or self.proc.poll() is not None:
-            return
-        for sig, wait in ((signal.SIGINT, 15), (signal.SIGTERM, 5), (signal.SIGKILL, 5)):
+
+class Cluster:
+    """The Dask cluster trials run on: an embedded local one (``--jobs J``: J trials at once) or a
+    running one (``--scheduler`` / ``--scheduler-file``), whose workers offer the resource ``trial``.
+
+    Raises (from the constructor):
+        SweepError: the scheduler cannot be reached within CONNECT_TIMEOUT (naming the address), or
+            no worker offering ``trial`` joins within ``--worker-wait`` seconds.
+    """
+
+    def __init__(self, a, stream):
+        import logging
+        from distributed import Client
+        logging.getLogger('distributed').setLevel(logging.ERROR)
+        self.local = None
+        self.where = a.scheduler or a.scheduler_file
+        if self.where:
             try:
-                os.killpg(self.proc.pid, sig)
-            except ProcessLookupError:
-                return
-            try:
-                self.proc.wait(wait)
-                return
-            except subprocess.TimeoutExpired:
-                continue
+                if a.scheduler:
+                    self.client = Client(a.scheduler, timeout=CONNECT_TIMEOUT)
+                else:
+                    if not os.path.isfile(a.scheduler_file):
+                        raise SweepError('--scheduler-file %s: no such file' % a.scheduler_file)
+                    self.client = Client(scheduler_file=a.scheduler_file, timeout=CONNECT_TIMEOUT)
+            except SweepError:
+                raise
+            except Exception as e:  # OSError, TimeoutError, a malformed address or file
+                raise SweepError('%s %s: cannot reach the Dask scheduler within %d s (%s)'
+                                 % ('--scheduler' if a.scheduler else '--scheduler-file', self.where,
+                                    CONNECT_TIMEOUT, str(e).splitlines()[0] if str(e) else type(e).__name__))
+        else:
+            from distributed import LocalCluster
+            self.local = LocalCluster(n_workers=1, threads_per_worker=a.jobs, processes=False,
+                                      resources={'trial': a.jobs}, dashboard_address=None)
+            self.client = Client(self.local)
+            self.where = 'an embedded local cluster'
+        deadline = time.monotonic() + a.worker_wait
+        while self.slots() == 0:
+            if time.monotonic() > deadline:
+                self.close()
+                raise SweepError('the cluster at %s has no worker offering the resource "trial" (after %g s); '
+                                 'start workers with: dask worker ADDRESS --resources trial=N'
+                                 % (self.where, a.worker_wait))
+            time.sleep(0.5)
+
+    def slots(self):
+        """How many trials the cluster's workers can run at once (the sum of their ``trial``)."""
+        try:
+            workers = self.client.scheduler_info(n_workers=-1)['workers'].values()
+        except TypeError:   # an older distributed without n_workers
+            workers = self.client.scheduler_info()['workers'].values()
+        except Exception:
+            return 0
+        return int(sum(w.get('resources', {}).get('trial', 0) for w in workers))
+
+    def close(self):
+        for thing in (self.client, self.local):
+            if thing is not None:
+                try:
+                    thing.close()
+                except Exception:
+                    pass
 
 
 def run(a, stream=None):
@@ -241,63 +319,141 @@ def run(a, stream=None):
     trials = [Trial(a.out, w, s, seed, a) for w, s, seed in plan(a.worlds, a.strategies, a.seeds)]
     todo = [t for t in trials if not is_done(trial_dir.read_summary(t.dir), a.duration)]
     skipped = len(trials) - len(todo)
+    if not todo:
+        cluster = None
+    else:
+        try:
+            cluster = Cluster(a, stream)
+        except SweepError:
+            lock.close()
+            raise
+    slots = cluster.slots() if cluster else a.jobs
     stream.write('sweep: %d trials (%d worlds x %d strategies x %d seeds, %g s each), %d already complete, '
-                 '%d to run, %d at a time, into %s\n' % (len(trials), len(a.worlds), len(a.strategies), a.seeds,
-                                                          a.duration, skipped, len(todo), a.jobs, a.out))
+                 '%d to run, %d at a time on %s, into %s\n'
+                 % (len(trials), len(a.worlds), len(a.strategies), a.seeds, a.duration, skipped, len(todo),
+                    slots, cluster.where if cluster else 'no cluster (nothing to run)', a.out))
     progress = Progress(len(trials), stream)
-    done, failed, walls, running, failures = skipped, 0, [], [], []
-    queue = list(todo)
-    interrupted = []
+    done, failed, walls, failures = skipped, 0, [], []
+    interrupted, stopped = [], []
+    started, moved = set(), []
+    pending = {}
 
     def on_signal(signum, _frame):
         interrupted.append(signum)
-    old = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
+    old = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)}
     t0 = time.monotonic()
+    event = None
     try:
-        progress.show(progress.line(done, failed, 0, walls, a.jobs))
-        while (queue or running) and not interrupted:
-            while queue and len(running) < a.jobs and not interrupted:
-                t = queue.pop(0)
-                t.start()
-                running.append(t)
-            progress.show(progress.line(done, failed, len(running), walls, a.jobs))
+        if cluster:
+            from distributed import Event
+            from uav_explorer import sweep_task
+            tag = 'uav_explorer-%s' % uuid.uuid4().hex[:12]
+            event = Event(tag + '-abort', client=cluster.client)
+            version = sweep_task.package_version()
+            def on_start(ev):   # a task's first line (runs on the client's thread)
+                if ev[1] in started:
+                    moved.append(ev[1])
+                started.add(ev[1])
+            cluster.client.subscribe_topic(tag, on_start)
+
+            def submit(t):
+                t.attempts += 1
+                t.future = cluster.client.submit(sweep_task.run_trial, t.spec(), version, tag + '-abort',
+                                                 a.timeout, topic=tag, key='%s-%s-%d' % (tag, t.name, t.attempts),
+                                                 resources={'trial': 1}, pure=False, retries=0)
+                pending[t.future.key] = t
+            for t in todo:
+                submit(t)
+        no_slots_since = None
+        progress.show(progress.line(done, failed, 0, walls, slots))
+        while pending and not interrupted and not stopped:
             time.sleep(0.5)
-            for t in list(running):
-                result = t.poll()
-                if result is None:
+            running = len(started & {t.name for t in pending.values()})
+            slots = cluster.slots() or slots
+            progress.show(progress.line(done, failed, running, walls, slots))
+            if cluster.slots() == 0:
+                no_slots_since = no_slots_since or time.monotonic()
+                if time.monotonic() - no_slots_since > a.worker_wait:
+                    stopped.append('no worker of %s offers the resource "trial" any more (for %g s)'
+                                   % (cluster.where, a.worker_wait))
+            else:
+                no_slots_since = None
+            while moved:
+                progress.show(progress.line(done, failed, running, walls, slots),
+                              'moved  %s: its worker was lost; running it again' % moved.pop(0))
+            for key, t in list(pending.items()):
+                if not t.future.done():
                     continue
-                running.remove(t)
-                ok, reason = result
-                wall = time.monotonic() - t.started
+                del pending[key]
+                started.discard(t.name)
+                try:
+                    result = t.future.result()
+                except Exception as e:  # KilledWorker (its worker died too often), a lost scheduler
+                    result = {'status': 'done', 'exit': None, 'tar': None, 'wall_s': 0.0,
+                              'reason': 'the task failed on the cluster: %s: %s' % (type(e).__name__, e)}
+                t.future.release()
+                t.future = None
+                if result['status'] == 'aborted':
+                    continue
+                try:
+                    if result.get('tar'):
+                        t.write_result(result.pop('tar'))
+                    if result['status'] == 'refused':
+                        t.write_failed(trial_dir.read_summary(t.dir) or {}, result['reason'])
+                        ok, reason = False, result['reason']
+                        t.attempts = a.retries + 1  # another try would be refused the same way
+                    else:
+                        ok, reason = t.verdict(result)
+                except OSError as e:
+                    if e.errno == errno.ENOSPC:
+                        stopped.append('the disk holding %s is full (%s): free space and run the same '
+                                       'command again' % (a.out, e))
+                        break
+                    raise
+                if not ok and str(reason).startswith('disk full'):
+                    failed += 1
+                    failures.append((t.name, reason))
+                    stopped.append('a trial found the disk full on %s: free space and run the same command '
+                                   'again' % result.get('worker', '?'))
+                    break
                 if ok:
                     done += 1
-                    walls.append(wall)
-                    event = 'ok     %s in %s' % (t.name, fmt_time(wall))
+                    walls.append(result['wall_s'])
+                    event_text = 'ok     %s in %s on %s' % (t.name, fmt_time(result['wall_s']), result['worker'])
                 elif t.attempts <= a.retries:
-                    queue.insert(0, t)
-                    event = 'retry  %s: %s' % (t.name, reason)
+                    submit(t)
+                    event_text = 'retry  %s: %s' % (t.name, reason)
                 else:
                     failed += 1
                     failures.append((t.name, reason))
-                    event = 'FAILED %s after %d attempts: %s' % (t.name, t.attempts, reason)
-                progress.show(progress.line(done, failed, len(running), walls, a.jobs), event)
+                    event_text = 'FAILED %s after %d attempts: %s' % (t.name, t.attempts, reason)
+                progress.show(progress.line(done, failed, len(started), walls, slots), event_text)
     finally:
-        if interrupted or running:
-            stream.write('\nsweep: stopping %d running trial(s)...\n' % len(running))
-            for t in running:
-                t.stop()
-                t.log.close()
+        left = len(pending)
+        if pending:
+            stream.write('\nsweep: stopping %d trial(s) on %s...\n' % (left, cluster.where))
+            stop_all(cluster, event, pending)
         for s, h in old.items():
             signal.signal(s, h)
+        if cluster:
+            cluster.close()
         wall = time.monotonic() - t0
-        record['runs'].append({'jobs': a.jobs, 'trials_run': len(walls), 'failed': failed, 'wall_s': wall,
-                               'trial_wall_s': walls, 'interrupted': bool(interrupted), 'finished': time.time()})
-        trial_dir.write_atomic(os.path.join(a.out, 'sweep.json'), json.dumps(record, indent=2) + '\n')
+        record['runs'].append({'jobs': slots, 'scheduler': a.scheduler or a.scheduler_file or None,
+                               'trials_run': len(walls), 'failed': failed, 'wall_s': wall,
+                               'trial_wall_s': walls, 'interrupted': bool(interrupted or stopped),
+                               'finished': time.time()})
+        try:
+            trial_dir.write_atomic(os.path.join(a.out, 'sweep.json'), json.dumps(record, indent=2) + '\n')
+        except OSError as e:
+            stream.write('sweep: could not write sweep.json: %s\n' % e)
         lock.close()
     stream.write('\nsweep: %d ok, %d failed, %d not run, %s wall for %d trials run (%d at a time)\n'
-                 % (done, failed, len(queue) + len(running), fmt_time(wall), len(walls), a.jobs))
+                 % (done, failed, left, fmt_time(wall), len(walls), slots))
     for name, reason in failures:
         stream.write('sweep: FAILED %s: %s\n' % (name, reason))
+    if stopped:
+        stream.write('sweep: stopped: %s\n' % stopped[0])
+        return 1
     if interrupted:
         stream.write('sweep: interrupted; run the same command again to go on where it stopped\n')
         return 130
@@ -312,6 +468,23 @@ def run(a, stream=None):
     return 1 if failures else 0
 
 
+def stop_all(cluster, event, pending):
+    """Stops every trial of the sweep still on the cluster: the abort event stops the running ones
+    (each task stops its trial and returns), then the rest are cancelled."""
+    try:
+        event.set()
+    except Exception:
+        pass
+    deadline = time.monotonic() + STOP_WAIT
+    futures = [t.future for t in pending.values() if t.future is not None]
+    while time.monotonic() < deadline and not all(f.done() for f in futures):
+        time.sleep(0.5)
+    try:
+        cluster.client.cancel(futures, force=True)
+    except Exception:
+        pass
+
+
 def parser():
     ap = argparse.ArgumentParser(prog='sweep', description=__doc__.split('\n\n')[0],
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -320,7 +493,15 @@ def parser():
     ap.add_argument('--strategies', nargs='+', default=list(registry.names()), help='space- or comma-separated')
     ap.add_argument('--seeds', type=int, default=10, help='N: seeds 0 .. N-1')
     ap.add_argument('--duration', type=float, default=570.0, help='[s] of sim time per trial')
-    ap.add_argument('--jobs', type=int, default=2, help='trials at a time')
+    ap.add_argument('--jobs', type=int, default=2,
+                    help='trials at a time on the embedded local cluster (with --scheduler: the workers decide)')
+    where = ap.add_mutually_exclusive_group()
+    where.add_argument('--scheduler', metavar='tcp://HOST:PORT',
+                       help='run the trials on this Dask scheduler\'s workers (dask worker ... --resources trial=N)')
+    where.add_argument('--scheduler-file', metavar='FILE', help='the same, with the scheduler named in FILE '
+                       '(dask scheduler --scheduler-file FILE)')
+    ap.add_argument('--worker-wait', type=float, default=30.0,
+                    help='[s] to wait for a worker offering the resource trial before giving up')
     ap.add_argument('--out', required=True, help='the sweep directory (trials, logs, report)')
     ap.add_argument('--retries', type=int, default=1, help='runs more of a failed trial')
     ap.add_argument('--timeout', type=float, default=None, help='[s] wall per trial (default 2 x duration + 600)')

@@ -36,7 +36,7 @@ class SweepCheck(unittest.TestCase):
                 self.assertEqual((s['status'], s['strategy'], s['seed'], s['duration']), ('ok', strategy, seed, duration))
                 self.assertEqual(s['collisions'], 0)
                 logs = os.path.join(out, 'logs', 'single_target_%s_%d' % (strategy, seed))
-                launch_log = open(os.path.join(logs, 'roslaunch-attempt1.log')).read()
+                launch_log = open(os.path.join(logs, 'attempt1', 'trial.log')).read()
                 ports.update(re.findall(r'ROS_MASTER_URI=http://[^:]+:(\d+)', launch_log))
         self.assertEqual(len(ports), 4, 'each trial on a master of its own: %s' % ports)
         again = sweep(*args)

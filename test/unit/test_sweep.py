@@ -141,7 +141,7 @@ def test_a_trial_failing_twice_is_reported_not_dropped(fake, monkeypatch, capsys
     text = capsys.readouterr().out
     assert 'FAILED single_target/random_walk/0' in text and 'FAILED single_target/frontier/0' in text
     s = json.load(open(out / 'single_target' / 'random_walk' / '0' / 'summary.json'))
-    assert s['status'] == 'failed' and 'no summary.json' in s['reason'] and s['attempts'] == 2
+    assert s['status'] == 'failed' and 'wrote no summary' in s['reason'] and s['attempts'] == 2
     # the next run tries the failed trials again, and only those
     monkeypatch.setenv('FAKE_MODE', 'ok')
     before = len(calls(fake))
@@ -204,3 +204,44 @@ def test_progress_line_counts_and_eta():
     assert line.startswith('[' + '#' * 12 + '.' * 18 + ']')
     assert 'ETA ?' in p.line(0, 0, 2, [], 2)
     assert sweep.fmt_time(3 * 3600 + 125) == '3h02m'
+
+
+def test_a_result_replaces_the_trial_folder_whole_and_unsafe_archives_are_refused(tmp_path):
+    import io
+    import tarfile
+    from uav_explorer import sweep_task
+    out = tmp_path / 'out'
+    out.mkdir()
+    t = sweep.Trial(str(out), 'single_target', 'frontier', 0, args(out))
+    t.attempts = 1
+    old = out / 'single_target' / 'frontier' / '0'
+    old.mkdir(parents=True)
+    (old / 'stale.txt').write_text('from an earlier attempt')
+    work = tmp_path / 'work'
+    (work / 'trial').mkdir(parents=True)
+    (work / 'logs').mkdir()
+    (work / 'trial' / 'summary.json').write_text('{"status": "ok"}')
+    (work / 'logs' / 'trial.log').write_text('roslaunch said')
+    t.write_result(sweep_task.pack(str(work)))
+    assert sorted(os.listdir(old)) == ['summary.json']
+    assert (out / 'logs' / 'single_target_frontier_0' / 'attempt1' / 'trial.log').read_text() == 'roslaunch said'
+    assert not [n for n in os.listdir(out) if n.startswith('.incoming-') or n.startswith('.old-')]
+    buf = io.BytesIO()
+    with tarfile.open(fileobj=buf, mode='w:gz') as tar:
+        info = tarfile.TarInfo('../evil')
+        tar.addfile(info, io.BytesIO(b''))
+    with pytest.raises(ValueError, match='unsafe paths: ../evil'):
+        t.write_result(buf.getvalue())
+    assert not (tmp_path / 'evil').exists()
+
+
+def test_the_version_sent_with_a_task_names_the_commit():
+    from uav_explorer import sweep_task
+    import re
+    from uav_explorer import resources
+    v = sweep_task.package_version()
+    xml = open(os.path.join(resources.package_dir(), 'package.xml')).read()
+    assert v.split('+')[0] == re.search(r'<version>([^<]+)</version>', xml).group(1)
+    if os.path.isdir(os.path.join(os.path.dirname(os.path.realpath(os.path.join(resources.package_dir(),
+                                                                                 'package.xml'))), '.git')):
+        assert '+' in v  # a git checkout: the commit is part of it
