@@ -51,6 +51,10 @@ def run_sweep(out, duration, seeds, extra=(), env_sh=None):
     return wall, statistics.median(trials)
 
 
+#: as the README's recipe starts workers: without Dask's sampling profiler, which takes CPU from trials
+PROFILER_OFF = {'DASK_DISTRIBUTED__WORKER__PROFILE__ENABLED': 'False'}
+
+
 class LocalDask:
     """A dask scheduler and two workers (trial=1 each) on 127.0.0.1, in folders of their own."""
 
@@ -66,7 +70,7 @@ class LocalDask:
             os.makedirs(folder)
             self.procs.append(subprocess.Popen([dask] + args, cwd=folder, stdout=subprocess.DEVNULL,
                                                stderr=subprocess.DEVNULL, start_new_session=True,
-                                               env=dict(os.environ, TMPDIR=folder)))
+                                               env=dict(os.environ, TMPDIR=folder, **PROFILER_OFF)))
             while i == 0 and not os.path.exists(self.file):
                 time.sleep(0.2)
 

@@ -273,7 +273,10 @@ class Cluster:
                                  % ('--scheduler' if a.scheduler else '--scheduler-file', self.where,
                                     CONNECT_TIMEOUT, str(e).splitlines()[0] if str(e) else type(e).__name__))
         else:
+            import dask
             from distributed import LocalCluster
+            # the worker's sampling profiler (every 10 ms) would take CPU from the trials
+            dask.config.set({'distributed.worker.profile.enabled': False})
             self.local = LocalCluster(n_workers=1, threads_per_worker=a.jobs, processes=False,
                                       resources={'trial': a.jobs}, dashboard_address=None)
             self.client = Client(self.local)

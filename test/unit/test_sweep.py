@@ -245,3 +245,55 @@ def test_the_version_sent_with_a_task_names_the_commit():
     if os.path.isdir(os.path.join(os.path.dirname(os.path.realpath(os.path.join(resources.package_dir(),
                                                                                  'package.xml'))), '.git')):
         assert '+' in v  # a git checkout: the commit is part of it
+
+
+def test_a_sweep_killed_hard_leaves_no_trial_running(fake):
+    # kill -9 of the sweep (the embedded cluster's workers are its threads): each trial command gets
+    # SIGTERM from the kernel (PR_SET_PDEATHSIG) and stops its roslaunch
+    out = fake / 'out'
+    env = dict(os.environ, FAKE_MODE='hang')
+    cmd = [sys.executable, '-m', 'uav_explorer.sweep', '--worlds', 'single_target', '--strategies',
+           'random_walk', 'frontier', '--seeds', '1', '--duration', '5', '--jobs', '2', '--out', str(out),
+           '--no-report']
+    proc = subprocess.Popen(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 60
+    while len(calls(fake)) < 2 and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert len(calls(fake)) == 2
+    proc.kill()
+    proc.wait()
+    pids = [int(line.split()[1]) for line in calls(fake)]
+    deadline = time.monotonic() + 60
+    while any(os.path.exists('/proc/%d' % p) for p in pids) and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert not [p for p in pids if os.path.exists('/proc/%d' % p)]
+    # and the sweep can run again at once: the interrupted trials run again
+    env['FAKE_MODE'] = 'ok'
+    assert subprocess.run(cmd, env=env, stdout=subprocess.DEVNULL).returncode == 0
+    assert len(calls(fake)) == 4
+
+
+def test_a_full_disk_stops_the_sweep_cleanly(fake, tmp_path):
+    disk = tmp_path / 'disk'
+    disk.mkdir()
+    if subprocess.run(['mount', '-t', 'tmpfs', '-o', 'size=1m', 'tmpfs', str(disk)],
+                      stderr=subprocess.DEVNULL).returncode != 0:
+        pytest.skip('cannot mount a small tmpfs here (needs root): the full-disk case is not tried')
+    try:
+        out = disk / 'out'
+        a = args(out, '--jobs', '1')
+        os.makedirs(out)
+        try:
+            with open(disk / 'filler', 'wb') as f:   # until the disk is full
+                while True:
+                    f.write(b'\0' * 65536)
+                    f.flush()
+        except OSError:
+            pass
+        import io
+        text = io.StringIO()
+        assert sweep.run(a, stream=text) == 1
+        assert 'sweep: stopped: the disk holding %s is full' % out in text.getvalue()
+        assert len(calls(fake)) <= 2   # it stopped instead of running every trial into a full disk
+    finally:
+        subprocess.run(['umount', '-l', str(disk)])
