@@ -34,10 +34,10 @@ def run_sweep(out, duration, seeds, extra=(), env_sh=None):
     """Wall time of one sweep, and the median wall of its trials (from its sweep.json)."""
     cmd = ['rosrun', 'uav_explorer', 'sweep', '--worlds', 'single_target', '--strategies', 'random_walk',
            'frontier', '--seeds', str(seeds), '--duration', '%g' % duration, '--out', out, '--no-report'] + list(extra)
-    if env_sh:  # another checkout: its own environment
-        cmd = ['bash', '-c', 'source %s && exec "$@"' % env_sh, 'sweep'] + cmd
     env = dict(os.environ)
-    if env_sh:  # without this checkout's venv on PATH, so the other one's env.sh puts its own there
+    if env_sh:  # another checkout: its own environment, without this checkout's venv on PATH (so
+        # the other one's env.sh puts its own there)
+        cmd = ['bash', '-c', 'source %s && exec "$@"' % env_sh, 'sweep'] + cmd
         venv = os.environ.get('VIRTUAL_ENV', '')
         env['PATH'] = ':'.join(p for p in env['PATH'].split(':') if not (venv and p.startswith(venv)))
     t0 = time.monotonic()

@@ -27,7 +27,6 @@ Usage::
 The report (``uav_explorer.report``) is written into DIR at the end.
 """
 import argparse
-import errno
 import fcntl
 import io
 import json
@@ -252,7 +251,7 @@ class Cluster:
             no worker offering ``trial`` joins within ``--worker-wait`` seconds.
     """
 
-    def __init__(self, a, stream):
+    def __init__(self, a):
         import logging
         from distributed import Client
         logging.getLogger('distributed').setLevel(logging.ERROR)
@@ -326,7 +325,7 @@ def run(a, stream=None):
         cluster = None
     else:
         try:
-            cluster = Cluster(a, stream)
+            cluster = Cluster(a)
         except SweepError:
             lock.close()
             raise
@@ -372,9 +371,10 @@ def run(a, stream=None):
         while pending and not interrupted and not stopped:
             time.sleep(0.5)
             running = len(started & {t.name for t in pending.values()})
-            slots = cluster.slots() or slots
+            now = cluster.slots()  # one round trip to the scheduler per look
+            slots = now or slots
             progress.show(progress.line(done, failed, running, walls, slots))
-            if cluster.slots() == 0:
+            if now == 0:
                 no_slots_since = no_slots_since or time.monotonic()
                 if time.monotonic() - no_slots_since > a.worker_wait:
                     stopped.append('no worker of %s offers the resource "trial" any more (for %g s)'
@@ -404,26 +404,22 @@ def run(a, stream=None):
                     if result['status'] == 'refused':
                         t.write_failed(trial_dir.read_summary(t.dir) or {}, result['reason'])
                         ok, reason = False, result['reason']
-                        t.attempts = a.retries + 1  # another try would be refused the same way
                     else:
                         ok, reason = t.verdict(result)
                 except OSError as e:
-                    if e.errno == errno.ENOSPC:
+                    if trial_dir.disk_full(e):
                         stopped.append('the disk holding %s is full (%s): free space and run the same '
                                        'command again' % (a.out, e))
                         break
                     raise
-                if not ok and str(reason).startswith('disk full'):
-                    failed += 1
-                    failures.append((t.name, reason))
-                    stopped.append('a trial found the disk full on %s: free space and run the same command '
-                                   'again' % result.get('worker', '?'))
-                    break
+                full = not ok and str(reason).startswith(trial_dir.DISK_FULL)
+                # another try would be refused the same way, or meet the same full disk
+                final = result['status'] == 'refused' or full
                 if ok:
                     done += 1
                     walls.append(result['wall_s'])
                     event_text = 'ok     %s in %s on %s' % (t.name, fmt_time(result['wall_s']), result['worker'])
-                elif t.attempts <= a.retries:
+                elif t.attempts <= a.retries and not final:
                     submit(t)
                     event_text = 'retry  %s: %s' % (t.name, reason)
                 else:
@@ -431,6 +427,10 @@ def run(a, stream=None):
                     failures.append((t.name, reason))
                     event_text = 'FAILED %s after %d attempts: %s' % (t.name, t.attempts, reason)
                 progress.show(progress.line(done, failed, len(started), walls, slots), event_text)
+                if full:
+                    stopped.append('a trial found the disk full on %s: free space and run the same command '
+                                   'again' % result.get('worker', '?'))
+                    break
     finally:
         left = len(pending)
         if pending:

@@ -35,12 +35,11 @@ def package_version():
     (``0.1.0+118de82``, ``+dirty`` when the checkout has changes)."""
     if os.environ.get(VERSION_ENV):
         return os.environ[VERSION_ENV]
-    import re
+    import rospkg
     root = resources.package_dir()
     try:
-        with open(os.path.join(root, 'package.xml')) as f:
-            version = re.search(r'<version>([^<]+)</version>', f.read()).group(1).strip()
-    except (OSError, AttributeError):
+        version = rospkg.RosPack().get_manifest(resources.PACKAGE).version
+    except rospkg.ResourceNotFound:
         version = 'unknown'
     try:
         commit = subprocess.run(['git', '-C', os.path.dirname(os.path.realpath(os.path.join(root, 'package.xml'))),

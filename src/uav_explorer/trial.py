@@ -1,5 +1,6 @@
 """A trial directory (DESIGN.md §6): atomic files, the summary, refusing to overwrite. ROS-free."""
 import csv
+import errno
 import glob
 import io
 import json
@@ -16,6 +17,15 @@ COLUMNS = ('t', 'mesh_coverage', 'cell_coverage', 'surface_completeness', 'targe
 RECON_COLUMNS = COLUMNS[10:]
 METRICS = ('mesh_coverage', 'cell_coverage', 'surface_completeness', 'target_completeness', 'surface_accuracy',
            'collisions', 'path_length_m', 'replans', 'wall_s', 'rtf')
+
+
+#: how a reason that comes from a full disk starts (a summary's, a service answer's); the sweep stops on it
+DISK_FULL = 'disk full: '
+
+
+def disk_full(error):
+    """DISK_FULL if an OSError says the disk (or the quota) is full, else ''."""
+    return DISK_FULL if getattr(error, 'errno', None) in (errno.ENOSPC, errno.EDQUOT) else ''
 
 
 class TrialExists(RuntimeError):

@@ -25,7 +25,6 @@ Every ``name:=value`` is passed on to experiment.launch. ROS-free apart from lau
 """
 import argparse
 import ctypes
-import errno
 import fcntl
 import json
 import math
@@ -206,20 +205,26 @@ def descendants(root):
     return out
 
 
-def marked(mark):
-    """The pids of every process whose environment carries ``UAV_EXPLORER_TRIAL=mark``."""
-    needle = ('%s=%s' % (MARK, mark)).encode()
+def environ_pids(match):
+    """The pids (but this process's) whose environment's ``NAME=value`` entries (a list of bytes)
+    `match` accepts."""
     out = []
     for entry in os.listdir('/proc'):
         if not entry.isdigit() or int(entry) == os.getpid():
             continue
         try:
             with open('/proc/%s/environ' % entry, 'rb') as f:
-                if needle in f.read().split(b'\0'):
+                if match(f.read().split(b'\0')):
                     out.append(int(entry))
         except OSError:
             continue
     return out
+
+
+def marked(mark):
+    """The pids of every process whose environment carries ``UAV_EXPLORER_TRIAL=mark``."""
+    needle = ('%s=%s' % (MARK, mark)).encode()
+    return environ_pids(lambda env: needle in env)
 
 
 def kill_all(pids, sig):
@@ -313,10 +318,11 @@ def verdict(summary, death, stopped, t, rc=None):
 class Run:
     """One trial: roslaunch under this process, watched, stopped and cleaned up."""
 
-    def __init__(self, args, port=None, echo=None):
+    def __init__(self, args, port=None, echo=None, pass_fds=()):
         self.args = args
         self.port = port
         self.echo = echo or sys.stdout
+        self.pass_fds = tuple(pass_fds)  # the owner lock, so roslaunch holds it too
         self.stopped = False
         self.proc = None
 
@@ -336,8 +342,6 @@ class Run:
                                      stdin=subprocess.DEVNULL, pass_fds=self.pass_fds,
                                      preexec_fn=lambda: die_with_parent(signal.SIGTERM))
         self.watch = Watch(self.proc.stdout, self.echo)
-
-    pass_fds = ()
 
     def stop(self, *_):
         """Asks roslaunch to shut the trial down (its own SIGINT handling); the rest is in wait()."""
@@ -403,8 +407,7 @@ def run(items, port=None, echo=None, err=None):
     except Refused as e:
         err.write('trial: refused: %s\n' % e)
         return EXIT_REFUSED
-    r = Run(args, port=port if port != 0 else free_port(), echo=echo)
-    r.pass_fds = (owner.fd,)
+    r = Run(args, port=port if port != 0 else free_port(), echo=echo, pass_fds=(owner.fd,))
     old = {s: signal.signal(s, r.stop) for s in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)}
     try:
         r.start()
@@ -421,8 +424,8 @@ def run(items, port=None, echo=None, err=None):
         try:
             trial_dir.write_atomic(os.path.join(out, 'summary.json'), json.dumps(fixed, indent=2) + '\n')
         except OSError as e:
-            err.write('trial: could not write %s: %s\n' % (os.path.join(out, 'summary.json'),
-                                                          'disk full' if e.errno == errno.ENOSPC else e))
+            err.write('trial: could not write %s: %s%s\n' % (os.path.join(out, 'summary.json'),
+                                                            trial_dir.disk_full(e), e))
         err.write('trial: failed: %s\n' % fixed['reason'])
     elif summary is not None and summary.get('status') != 'ok':
         err.write('trial: %s: %s\n' % ('stopped' if code == EXIT_STOPPED else 'failed', summary.get('reason')))

@@ -87,17 +87,8 @@ class Cluster:
 
 def marked_by(worker_pid):
     """Processes carrying a trial mark made by the worker process worker_pid."""
-    out = []
-    for entry in os.listdir('/proc'):
-        if not entry.isdigit():
-            continue
-        try:
-            env = open('/proc/%s/environ' % entry, 'rb').read().split(b'\0')
-        except OSError:
-            continue
-        if any(v.startswith(b'%s=' % trial_run.MARK.encode()) and (b':%d:' % worker_pid) in v for v in env):
-            out.append(int(entry))
-    return out
+    prefix, pid = b'%s=' % trial_run.MARK.encode(), b':%d:' % worker_pid
+    return trial_run.environ_pids(lambda env: any(v.startswith(prefix) and pid in v for v in env))
 
 
 def wait_until(fn, timeout, step=0.5):

@@ -1,6 +1,5 @@
 """The `experiment_monitor` node: records a trial and ends it at `duration` of sim time."""
 import bisect
-import errno
 import json
 import os
 import platform
@@ -207,11 +206,12 @@ class ExperimentMonitor:
         while not rospy.is_shutdown():
             with self.lock:
                 series = self.series['path_length_m']
-                if (series and series[-1][0] >= self.end_ns) or time.monotonic() > deadline:
-                    i = bisect.bisect_right([ns for ns, _ in series], self.end_ns)
-                    if not (series and series[-1][0] >= self.end_ns):
+                arrived = bool(series) and series[-1][0] >= self.end_ns
+                if arrived or time.monotonic() > deadline:
+                    if not arrived:
                         rospy.logwarn('experiment_monitor: the state at t=%.2f s did not come; path length '
                                       'up to the last one', self.duration)
+                    i = bisect.bisect_right([ns for ns, _ in series], self.end_ns)
                     return series[i - 1][1] if i else 0.0
             time.sleep(0.01)
         return self.path_length
@@ -226,9 +226,8 @@ class ExperimentMonitor:
         except (rospy.ROSException, rospy.ServiceException) as e:
             return self.fail('could not ask octomap_server to save the map: %s' % e)
         if not resp.success:
-            full = resp.message.startswith('disk full: ')
-            return self.fail('%soctomap_server could not save the map: %s'
-                             % ('disk full: ' if full else '', resp.message[len('disk full: '):] if full else resp.message))
+            full = trial.DISK_FULL if resp.message.startswith(trial.DISK_FULL) else ''
+            return self.fail('%soctomap_server could not save the map: %s' % (full, resp.message[len(full):]))
         try:
             centers = scoring.occupied_centers(scoring.read_tree(path))
         except (OSError, ValueError) as e:
@@ -321,9 +320,8 @@ class ExperimentMonitor:
             trial.write_atomic(os.path.join(self.out, 'summary.json'), json.dumps(summary, indent=2) + '\n')
         except OSError as e:
             # the summary must not say ok without its curve: a failed one, if even that fits
-            full = e.errno in (errno.ENOSPC, errno.EDQUOT)
             summary = trial.summary('failed', '%scannot write the results in %s: %s%s' % (
-                'disk full: ' if full else '', self.out, e, ' (the trial had %s: %s)' % (status, reason)
+                trial.disk_full(e), self.out, e, ' (the trial had %s: %s)' % (status, reason)
                 if reason else ''), self.info, metrics)
             status = 'failed'
             try:

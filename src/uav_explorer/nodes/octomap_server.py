@@ -1,5 +1,4 @@
 """The `octomap_server` node: octomap_server's interface, in Python over the OctoMap library."""
-import errno
 import os
 import threading
 
@@ -265,9 +264,8 @@ class OctomapServer:
             if back != data:
                 raise OSError('read back %d bytes of the %d written' % (len(back), len(data)))
         except OSError as e:
-            full = e.errno in (errno.ENOSPC, errno.EDQUOT)
-            return SaveMapResponse(False, '%scannot save %s (%d bytes): %s' % ('disk full: ' if full else '',
-                                                                             path, len(data), e))
+            return SaveMapResponse(False, '%scannot save %s (%d bytes): %s' % (trial.disk_full(e), path,
+                                                                             len(data), e))
         rospy.loginfo('octomap_server: map saved to %s (%d leaves)', path, self.tree.getNumLeafNodes())
         if self.handled_ns >= 0 and self.listened(self.marker_pub):  # the final map, e.g. for a bag
             self.marker_pub.publish(self.markers(conversions.header(self.handled_ns, self.frame_id),
