@@ -11,12 +11,15 @@ import rospy
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import PointCloud2
 
-from uav_explorer import conversions, overview, reconstruction, scoring, trial
+from uav_explorer import conversions, trial
 from uav_explorer.msg import Collision, Counter, Coverage
 from uav_explorer.nodes.common import Acknowledger, call_service, fatal, init_node, load_world_or_exit, read_params
 from uav_explorer.params import Param, Spec, non_negative, positive
 from uav_explorer.srv import SaveMap
 
+
+# overview, reconstruction and scoring (matplotlib, trimesh, scipy: ~0.9 s to import) are imported
+# where they are used, so that reading PARAMS (the trial command's argument check) stays quick
 
 SCORES = ('surface_completeness', 'target_completeness', 'surface_accuracy', 'occupied_voxels')
 #: the trail of overview.png keeps every 10th state (10 Hz)
@@ -84,6 +87,7 @@ class ExperimentMonitor:
             trial.prepare(self.out, P['overwrite'])
         except (trial.TrialExists, OSError) as e:
             fatal('out: %s' % e)
+        from uav_explorer import reconstruction, scoring
         self.scorer = scoring.Scorer(self.world, density=P['density'], tol=P['tol'])
         self.truth = reconstruction.Truth(self.world, density=P['recon_density'])
         self.map_res = P['map_resolution']
@@ -151,6 +155,7 @@ class ExperimentMonitor:
         s = self.scorer.score(centers)
         recon = None
         if ns % RECON_PERIOD == 0 and self.truth.targets:
+            from uav_explorer import reconstruction
             mean = reconstruction.mean_over_targets(reconstruction.score_targets(centers, self.map_res, self.truth))
             recon = {c: mean[k] for c, k in RECON_KEYS.items()}
         with self.lock:
@@ -228,6 +233,7 @@ class ExperimentMonitor:
         if not resp.success:
             full = trial.DISK_FULL if resp.message.startswith(trial.DISK_FULL) else ''
             return self.fail('%soctomap_server could not save the map: %s' % (full, resp.message[len(full):]))
+        from uav_explorer import scoring
         try:
             centers = scoring.occupied_centers(scoring.read_tree(path))
         except (OSError, ValueError) as e:
@@ -240,6 +246,7 @@ class ExperimentMonitor:
             last = rows[-1]
             last.update({k: final[k] for k in SCORES})
             if recon['targets']:
+                from uav_explorer import reconstruction
                 mean = reconstruction.mean_over_targets(recon['targets'])
                 last.update({c: mean[k] for c, k in RECON_KEYS.items()})
             metrics = dict(last, collisions=self.collisions, path_length_m=path_length, replans=self.replans,
@@ -255,6 +262,7 @@ class ExperimentMonitor:
         """reconstruction.ply (the mesh of the saved map), targets/<name>.ply (its part at each target)
         and their Tanks-and-Temples scores for summary.json. A mesh that cannot be written is logged
         and scored anyway; the scores are results, the files are for viewing."""
+        from uav_explorer import reconstruction
         mesh = reconstruction.mesh_from_voxels(centers, self.map_res)
         out = {'world': reconstruction.scores(reconstruction.sample(mesh, self.truth.density), self.truth.points),
                'targets': {}, 'faces': int(len(mesh.faces))}
@@ -276,6 +284,7 @@ class ExperimentMonitor:
         failure to draw it is logged, never a failed trial)."""
         title = '%s, %s, seed %d' % (self.world.name, self.info['strategy'], self.info['seed'])
         try:
+            from uav_explorer import overview
             png = overview.render(self.world, centers, trail, rows, title)
             trial.write_atomic(os.path.join(self.out, 'overview.png'), png)
         except (OSError, ValueError, RuntimeError) as e:
