@@ -74,6 +74,16 @@ class LocalDask:
             while i == 0 and not os.path.exists(self.file):
                 time.sleep(0.2)
 
+    def own_cpu(self):
+        """[CPU-s] the scheduler's and workers' own (their trials not included: those are children)."""
+        tick = os.sysconf('SC_CLK_TCK')
+        total = 0.0
+        for p in self.procs:
+            with open('/proc/%d/stat' % p.pid) as f:
+                fields = f.read().rsplit(')', 1)[1].split()
+            total += (int(fields[11]) + int(fields[12])) / tick  # utime, stime
+        return total
+
     def close(self):
         for p in self.procs:
             p.terminate()
@@ -125,6 +135,7 @@ def main():
     try:
         results['cluster'] = run_sweep(os.path.join(root, 'cluster_sweep'), a.duration, a.seeds,
                                        ['--scheduler-file', cluster.file])
+        cluster_cpu = cluster.own_cpu()
     finally:
         cluster.close()
     base = results.get('pool')
@@ -136,6 +147,8 @@ def main():
             line += '; %.3f x the pool, engine overhead %+.1f s per trial = %+.1f %% of a trial (target < 5 %%)' % (
                 wall / base[0], overhead, 100.0 * overhead / base[1])
         print(line)
+    print('the scheduler and 2 workers themselves (their trials not counted): %.1f CPU-s over the cluster '
+          'sweep, %.2f CPU-s per trial' % (cluster_cpu, cluster_cpu / n))
     if not base:
         print('(no --baseline checkout given: no comparison with the pool)')
 

@@ -193,16 +193,21 @@ class Trial:
 
         Raises:
             OSError: the sweep directory cannot be written (ENOSPC: the disk is full).
+            ValueError: the archive is not a readable tar, or it holds a path that would land outside
+                the trial's folders (absolute, ``..``, a link, a device); nothing of it is written.
         """
         incoming = tempfile.mkdtemp(prefix='.incoming-', dir=self.a.out)
         try:
-            with tarfile.open(fileobj=io.BytesIO(tar), mode='r:*') as archive:
-                members = archive.getmembers()
-                bad = [m.name for m in members if m.name.startswith('/') or '..' in m.name.split('/')
-                       or not (m.isfile() or m.isdir() or m.issym())]
-                if bad:
-                    raise ValueError('a worker sent an archive with unsafe paths: %s' % ', '.join(bad[:3]))
-                archive.extractall(incoming, members=members)
+            try:
+                with tarfile.open(fileobj=io.BytesIO(tar), mode='r:*') as archive:
+                    members = archive.getmembers()
+                    bad = [m.name for m in members if unsafe(m)]
+                    if bad:
+                        raise ValueError('a worker sent an archive with unsafe paths: %s' % ', '.join(bad[:3]))
+                    # symbolic links (ROS's log/latest, absolute on the worker) are left out
+                    archive.extractall(incoming, members=[m for m in members if not m.issym()])
+            except (tarfile.TarError, EOFError) as e:
+                raise ValueError('a worker sent an archive that cannot be read: %s' % e)
             got = os.path.join(incoming, 'trial')
             os.makedirs(got, exist_ok=True)
             os.makedirs(os.path.dirname(self.dir), exist_ok=True)
@@ -240,6 +245,14 @@ class Trial:
         s.update({'status': 'failed', 'reason': reason, 'world': self.world, 'strategy': self.strategy,
                   'seed': self.seed, 'duration': float(self.a.duration), 'attempts': self.attempts})
         trial_dir.write_atomic(os.path.join(self.dir, 'summary.json'), json.dumps(s, indent=2) + '\n')
+
+
+def unsafe(member):
+    """Whether a tar member could write outside the folder it is extracted into (symbolic links are
+    never extracted, so they are not)."""
+    if member.name.startswith('/') or '..' in member.name.split('/'):
+        return True
+    return not (member.isfile() or member.isdir() or member.issym())
 
 
 class Cluster:
@@ -338,7 +351,8 @@ def run(a, stream=None):
     done, failed, walls, failures = skipped, 0, [], []
     interrupted, stopped = [], []
     started, moved = set(), []
-    pending = {}
+    pending = {}   # submitted: future key -> Trial
+    queue = list(todo)   # not yet submitted
 
     def on_signal(signum, _frame):
         interrupted.append(signum)
@@ -364,11 +378,17 @@ def run(a, stream=None):
                                                  a.timeout, topic=tag, key='%s-%s-%d' % (tag, t.name, t.attempts),
                                                  resources={'trial': 1}, pure=False, retries=0)
                 pending[t.future.key] = t
-            for t in todo:
-                submit(t)
+
+        def fill():
+            # One task per free slot, the next one when a trial ends (as a pool would): submitted
+            # all at once, resource-restricted tasks are shared among the workers up front, and a
+            # worker given the longer trials runs on while the other one idles.
+            while cluster and queue and len(pending) < slots:
+                submit(queue.pop(0))
+        fill()
         no_slots_since = None
         progress.show(progress.line(done, failed, 0, walls, slots))
-        while pending and not interrupted and not stopped:
+        while (pending or queue) and not interrupted and not stopped:
             time.sleep(0.5)
             running = len(started & {t.name for t in pending.values()})
             now = cluster.slots()  # one round trip to the scheduler per look
@@ -412,6 +432,9 @@ def run(a, stream=None):
                                        'command again' % (a.out, e))
                         break
                     raise
+                except ValueError as e:   # a bad archive: this trial fails (and may run again elsewhere)
+                    ok, reason = False, '%s (from %s)' % (e, result.get('worker', '?'))
+                    t.write_failed(trial_dir.read_summary(t.dir) or {}, reason)
                 full = not ok and str(reason).startswith(trial_dir.DISK_FULL)
                 # another try would be refused the same way, or meet the same full disk
                 final = result['status'] == 'refused' or full
@@ -420,7 +443,7 @@ def run(a, stream=None):
                     walls.append(result['wall_s'])
                     event_text = 'ok     %s in %s on %s' % (t.name, fmt_time(result['wall_s']), result['worker'])
                 elif t.attempts <= a.retries and not final:
-                    submit(t)
+                    queue.insert(0, t)
                     event_text = 'retry  %s: %s' % (t.name, reason)
                 else:
                     failed += 1
@@ -431,10 +454,12 @@ def run(a, stream=None):
                     stopped.append('a trial found the disk full on %s: free space and run the same command '
                                    'again' % result.get('worker', '?'))
                     break
+            if not stopped:
+                fill()
     finally:
-        left = len(pending)
+        left = len(pending) + len(queue)
         if pending:
-            stream.write('\nsweep: stopping %d trial(s) on %s...\n' % (left, cluster.where))
+            stream.write('\nsweep: stopping %d trial(s) on %s...\n' % (len(pending), cluster.where))
             stop_all(cluster, event, pending)
         for s, h in old.items():
             signal.signal(s, h)

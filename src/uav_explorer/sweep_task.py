@@ -66,7 +66,8 @@ def pack(folder):
     buf = io.BytesIO()
     with tarfile.open(fileobj=buf, mode='w:gz', compresslevel=1) as tar:
         for name in sorted(os.listdir(folder)):
-            tar.add(os.path.join(folder, name), arcname=name)
+            # without symbolic links (ROS's log/latest): they name the worker's own folders
+            tar.add(os.path.join(folder, name), arcname=name, filter=lambda m: None if m.issym() else m)
     return buf.getvalue()
 
 
@@ -110,6 +111,8 @@ def run_trial(spec, version, abort=None, timeout=None, topic=None, work_root=Non
     if abort:
         from distributed import Event
         event = Event(abort)
+        if event.is_set():   # queued when the sweep stopped: nothing to start
+            return dict(base, status='aborted', exit=None, wall_s=0.0, tar=None, reason='stopped by the sweep')
     work = tempfile.mkdtemp(prefix='uav_explorer_trial_', dir=work_root)
     try:
         out, logs = os.path.join(work, 'trial'), os.path.join(work, 'logs')

@@ -222,7 +222,9 @@ def test_a_result_replaces_the_trial_folder_whole_and_unsafe_archives_are_refuse
     (work / 'logs').mkdir()
     (work / 'trial' / 'summary.json').write_text('{"status": "ok"}')
     (work / 'logs' / 'trial.log').write_text('roslaunch said')
+    os.symlink(str(tmp_path), str(work / 'logs' / 'latest'))   # as ROS's log/latest: absolute, left out
     t.write_result(sweep_task.pack(str(work)))
+    assert not os.path.lexists(out / 'logs' / 'single_target_frontier_0' / 'attempt1' / 'latest')
     assert sorted(os.listdir(old)) == ['summary.json']
     assert (out / 'logs' / 'single_target_frontier_0' / 'attempt1' / 'trial.log').read_text() == 'roslaunch said'
     assert not [n for n in os.listdir(out) if n.startswith('.incoming-') or n.startswith('.old-')]
@@ -233,6 +235,31 @@ def test_a_result_replaces_the_trial_folder_whole_and_unsafe_archives_are_refuse
     with pytest.raises(ValueError, match='unsafe paths: ../evil'):
         t.write_result(buf.getvalue())
     assert not (tmp_path / 'evil').exists()
+
+
+def test_a_bad_archive_fails_only_its_trial_which_runs_again(fake, monkeypatch, capsys):
+    import io
+    import tarfile
+    from uav_explorer import sweep_task
+    real, sent = sweep_task.pack, []
+
+    def pack(folder):   # the first trial to end sends an archive that would write outside DIR
+        if sent:
+            return real(folder)
+        sent.append(folder)
+        buf = io.BytesIO()
+        with tarfile.open(fileobj=buf, mode='w:gz') as tar:
+            link = tarfile.TarInfo('trial/escape')
+            link.type, link.linkname = tarfile.LNKTYPE, '/etc/passwd'
+            tar.addfile(link)
+        return buf.getvalue()
+    monkeypatch.setattr(sweep_task, 'pack', pack)
+    out = fake / 'out'
+    assert sweep.run(args(out)) == 0   # the retry of that trial is ok
+    text = capsys.readouterr().out
+    assert 'retry  ' in text and 'unsafe paths: trial/escape (from the local cluster)' in text
+    assert len(calls(fake)) == 5
+    assert not [p for p in out.rglob('escape')]
 
 
 def test_the_version_sent_with_a_task_names_the_commit():
