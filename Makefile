@@ -37,7 +37,11 @@ $(VENV)/.requirements: $(TOP)/requirements.txt
 	$(VENV)/bin/pip install -q --disable-pip-version-check -r $(TOP)/requirements.txt
 	@cp $(TOP)/requirements.txt $@
 
-venv: apt $(VENV)/.requirements
+# Dask reads $(VENV)/etc/dask/*.yaml in every process started from the venv (workers included).
+$(VENV)/etc/dask/uav_explorer.yaml: $(VENV)/.requirements
+	@mkdir -p $(@D) && ln -sfn $(TOP)/config/dask.yaml $@
+
+venv: apt $(VENV)/.requirements $(VENV)/etc/dask/uav_explorer.yaml
 
 # catkin workspace in an ignored folder. Its package folder holds a link to each top-level entry of
 # this checkout (not one link to the checkout itself: rosrun searches the package folder following

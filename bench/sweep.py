@@ -9,13 +9,15 @@ ways into fresh directories and prints each wall time:
 - ``embedded``: today's default, an embedded local Dask cluster, ``--jobs 2``;
 - ``cluster``: a ``dask scheduler`` and two ``dask worker --resources trial=1`` on this machine.
 
-For each it prints the ratio to the pool and the engine's overhead per trial (the extra wall time of
-the sweep over the pool's, divided by the rounds of 2 trials, against the pool's median trial wall;
-the target is < 5 %). With ``--full DIR`` it prints that sweep's own record (sweep.json) instead: one
-line per run of the sweep command (jobs, trials finished, wall time), then the total: trials, wall
-time, speed-up and the 80-trial projection.
+Each kind runs ``--repeat`` times (3), interleaved, and the medians are compared: on this shared
+machine one sweep's wall time moves by several seconds from run to run. For each it prints the ratio
+to the pool and the engine's overhead per trial (the extra wall time of the sweep over the pool's,
+divided by the rounds of 2 trials, against the pool's median trial wall; the target is < 5 %), and
+the CPU the scheduler and workers take themselves. With ``--full DIR`` it prints that sweep's own
+record (sweep.json) instead: one line per run of the sweep command (jobs, trials finished, wall
+time), then the total: trials, wall time, speed-up and the 80-trial projection.
 
-Usage: bench/sweep.py [--duration 30] [--seeds 4] [--baseline DIR] | --full DIR
+Usage: bench/sweep.py [--duration 30] [--seeds 4] [--repeat 3] [--baseline DIR] | --full DIR
 """
 import argparse
 import json
@@ -51,12 +53,9 @@ def run_sweep(out, duration, seeds, extra=(), env_sh=None):
     return wall, statistics.median(trials)
 
 
-#: as the README's recipe starts workers: without Dask's sampling profiler, which takes CPU from trials
-PROFILER_OFF = {'DASK_DISTRIBUTED__WORKER__PROFILE__ENABLED': 'False'}
-
-
 class LocalDask:
-    """A dask scheduler and two workers (trial=1 each) on 127.0.0.1, in folders of their own."""
+    """A dask scheduler and two workers (trial=1 each) on 127.0.0.1, in folders of their own; as the
+    README's recipe starts them (from the venv, so with config/dask.yaml)."""
 
     def __init__(self, root):
         dask = os.path.join(os.path.dirname(sys.executable), 'dask')
@@ -70,7 +69,7 @@ class LocalDask:
             os.makedirs(folder)
             self.procs.append(subprocess.Popen([dask] + args, cwd=folder, stdout=subprocess.DEVNULL,
                                                stderr=subprocess.DEVNULL, start_new_session=True,
-                                               env=dict(os.environ, TMPDIR=folder, **PROFILER_OFF)))
+                                               env=dict(os.environ, TMPDIR=folder)))
             while i == 0 and not os.path.exists(self.file):
                 time.sleep(0.2)
 
@@ -119,6 +118,7 @@ def main():
     ap.add_argument('--seeds', type=int, default=4)
     ap.add_argument('--baseline', help='a set-up checkout of the sweep before Dask (its pool), to compare with')
     ap.add_argument('--full', help='a sweep directory whose sweep.json to report')
+    ap.add_argument('--repeat', type=int, default=3, help='sweeps of each kind (interleaved); medians are compared')
     a = ap.parse_args()
     print(describe())
     if a.full:
@@ -126,29 +126,37 @@ def main():
         return
     n = 2 * a.seeds
     root = tempfile.mkdtemp(prefix='uav_explorer_bench_sweep_')
-    results = {}
-    if a.baseline:
-        results['pool'] = run_sweep(os.path.join(root, 'pool'), a.duration, a.seeds, ['--jobs', '2'],
-                                    env_sh=os.path.join(os.path.abspath(a.baseline), 'env.sh'))
-    results['embedded'] = run_sweep(os.path.join(root, 'embedded'), a.duration, a.seeds, ['--jobs', '2'])
-    cluster = LocalDask(os.path.join(root, 'cluster'))
-    try:
-        results['cluster'] = run_sweep(os.path.join(root, 'cluster_sweep'), a.duration, a.seeds,
-                                       ['--scheduler-file', cluster.file])
-        cluster_cpu = cluster.own_cpu()
-    finally:
-        cluster.close()
+    modes = (['pool'] if a.baseline else []) + ['embedded', 'cluster']
+    runs = {m: [] for m in modes}
+    cluster_cpu = []
+    for r in range(a.repeat):   # the modes interleaved, so a busy spell of the machine hits all of them
+        for m in modes:
+            out = os.path.join(root, '%s%d' % (m, r))
+            if m == 'pool':
+                runs[m].append(run_sweep(out, a.duration, a.seeds, ['--jobs', '2'],
+                                         env_sh=os.path.join(os.path.abspath(a.baseline), 'env.sh')))
+            elif m == 'embedded':
+                runs[m].append(run_sweep(out, a.duration, a.seeds, ['--jobs', '2']))
+            else:
+                cluster = LocalDask(os.path.join(root, 'cluster%d' % r))
+                try:
+                    runs[m].append(run_sweep(out, a.duration, a.seeds, ['--scheduler-file', cluster.file]))
+                    cluster_cpu.append(cluster.own_cpu())
+                finally:
+                    cluster.close()
+    results = {m: (statistics.median(w for w, _ in v), statistics.median(t for _, t in v)) for m, v in runs.items()}
     base = results.get('pool')
     for name, (wall, trial_wall) in results.items():
-        line = 'sweep of %d trials x %g s, %-8s (2 at a time): %.0f s wall, median trial %.1f s wall' % (
-            n, a.duration, name, wall, trial_wall)
+        line = 'sweep of %d trials x %g s, %-8s (2 at a time): %s s wall (median %.0f), median trial %.1f s wall' % (
+            n, a.duration, name, ', '.join('%.0f' % w for w, _ in runs[name]), wall, trial_wall)
         if base and name != 'pool':
             overhead = (wall - base[0]) / (n / 2.0)
             line += '; %.3f x the pool, engine overhead %+.1f s per trial = %+.1f %% of a trial (target < 5 %%)' % (
                 wall / base[0], overhead, 100.0 * overhead / base[1])
         print(line)
-    print('the scheduler and 2 workers themselves (their trials not counted): %.1f CPU-s over the cluster '
-          'sweep, %.2f CPU-s per trial' % (cluster_cpu, cluster_cpu / n))
+    cpu = statistics.median(cluster_cpu)
+    print('the scheduler and 2 workers themselves (their trials not counted): %.1f CPU-s over a cluster sweep '
+          '(median), %.2f CPU-s per trial' % (cpu, cpu / n))
     if not base:
         print('(no --baseline checkout given: no comparison with the pool)')
 

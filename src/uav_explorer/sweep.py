@@ -39,8 +39,10 @@ import tempfile
 import time
 import uuid
 
+import yaml
+
 from uav_explorer import trial as trial_dir
-from uav_explorer import registry
+from uav_explorer import registry, resources
 from uav_explorer.trial_run import free_port  # noqa: F401 (tests and benches take it from here)
 from uav_explorer.world import WorldError, load_world, world_names
 
@@ -287,8 +289,9 @@ class Cluster:
         else:
             import dask
             from distributed import LocalCluster
-            # the worker's sampling profiler (every 10 ms) would take CPU from the trials
-            dask.config.set({'distributed.worker.profile.enabled': False})
+            # config/dask.yaml: Dask's timers and profiler would take CPU from the trials
+            with open(resources.config('dask.yaml')) as f:
+                dask.config.update(dask.config.config, yaml.safe_load(f), priority='new')
             self.local = LocalCluster(n_workers=1, threads_per_worker=a.jobs, processes=False,
                                       resources={'trial': a.jobs}, dashboard_address=None)
             self.client = Client(self.local)

@@ -71,6 +71,24 @@ def pack(folder):
     return buf.getvalue()
 
 
+def trial_environ(environ):
+    """The environment a trial runs in: the worker's, without what Dask's nanny set in it for its
+    own tasks (``distributed.nanny.pre-spawn-environ``: MALLOC_TRIM_THRESHOLD_=65536 and one BLAS
+    thread). Inherited, the trial's nodes ran 2 s slower per 30 s trial (sys time +2.4 s, from
+    malloc trimming), and the same trial would run differently in a sweep and from a shell. A
+    variable whose value differs from the nanny's is the user's, and kept."""
+    env = dict(environ)
+    try:
+        import dask
+        added = dask.config.get('distributed.nanny.pre-spawn-environ', default={}) or {}
+    except ImportError:
+        added = {}
+    for name, value in added.items():
+        if env.get(name) == str(value):
+            del env[name]
+    return env
+
+
 def launch_args(spec, out):
     """The trial command's name:=value arguments for a trial spec (dict: world, strategy, seed,
     duration, record)."""
@@ -118,7 +136,7 @@ def run_trial(spec, version, abort=None, timeout=None, topic=None, work_root=Non
         out, logs = os.path.join(work, 'trial'), os.path.join(work, 'logs')
         os.makedirs(logs)
         mark = '%s:%d:%s' % (socket.gethostname(), os.getpid(), os.path.basename(work))
-        env = dict(os.environ, ROS_HOME=logs, ROS_LOG_DIR=os.path.join(logs, 'log'))
+        env = dict(trial_environ(os.environ), ROS_HOME=logs, ROS_LOG_DIR=os.path.join(logs, 'log'))
         env[trial_run.MARK] = mark
         cmd = [sys.executable, '-m', 'uav_explorer.trial_run', '--port', '0', '--die-with-parent',
                '--orphan-cleanup', work] \

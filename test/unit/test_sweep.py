@@ -20,8 +20,10 @@ FAKE = textwrap.dedent('''\
     out = args['out']
     log = os.environ['FAKE_LOG']
     with open(log, 'a') as f:
-        f.write('%%s/%%s/%%s %%d %%s\\n' %% (args['world'], args['strategy'], args['seed'], os.getpid(),
-                                        os.environ['ROS_MASTER_URI']))
+        f.write('%%s/%%s/%%s %%d %%s %%s\\n' %% (args['world'], args['strategy'], args['seed'], os.getpid(),
+                                           os.environ['ROS_MASTER_URI'],
+                                           ','.join('%%s=%%s' %% (k, os.environ.get(k)) for k in sorted(os.environ)
+                                                    if k.endswith(('_NUM_THREADS', 'TRIM_THRESHOLD_')))))
     mode = os.environ.get('FAKE_MODE', 'ok')
     name = '%%s/%%s/%%s' %% (args['world'], args['strategy'], args['seed'])
     attempts = open(log).read().count(name + ' ')
@@ -260,6 +262,17 @@ def test_a_bad_archive_fails_only_its_trial_which_runs_again(fake, monkeypatch, 
     assert 'retry  ' in text and 'unsafe paths: trial/escape (from the local cluster)' in text
     assert len(calls(fake)) == 5
     assert not [p for p in out.rglob('escape')]
+
+
+def test_a_trial_on_a_dask_worker_runs_in_the_environment_of_a_shell(fake, monkeypatch):
+    # what Dask's nanny sets in a worker for its own tasks made every trial 2 s slower; a value the
+    # user set (another than the nanny's) is theirs and stays
+    monkeypatch.setenv('MALLOC_TRIM_THRESHOLD_', '65536')
+    monkeypatch.setenv('OPENBLAS_NUM_THREADS', '1')
+    monkeypatch.setenv('OMP_NUM_THREADS', '3')
+    assert sweep.run(args(fake / 'out', '--seeds', '1')) == 0
+    envs = {line.split()[3] for line in calls(fake)}
+    assert envs == {'OMP_NUM_THREADS=3'}
 
 
 def test_the_version_sent_with_a_task_names_the_commit():
