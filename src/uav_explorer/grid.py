@@ -23,7 +23,12 @@ of its Cells are FREE, else UNKNOWN.
 Planning mask (:meth:`OccupancyGrid.passable`): FREE Regions whose centre is farther than
 ``radius + margin`` from every OCCUPIED Cell (the Cell taken as its whole box), i.e. outside the
 Minkowski sum of the occupied Cells and the quadrotor's bounding sphere. Computed exactly by a
-separable lower-envelope pass over the Cell grid evaluated only at Region centres.
+separable lower-envelope pass over the Cell grid evaluated only at Region centres. With
+``keep_obstacles`` a Cell that has once been OCCUPIED stays an obstacle for this mask even when later
+passes make it FREE (its state, the Region status and every coverage figure still follow the sensor
+model): a surface that lies inside a Cell (a table top at 0.75 m in the Cell 0.7-0.8 m) is hit by beams
+tilted down and "cleared" by beams passing over it in the same Cell, and a planner that forgot it
+flew into it.
 """
 import logging
 import math
@@ -80,12 +85,12 @@ class OccupancyGrid:
 
     def __init__(self, lo, hi, cell_res=0.1, region_res=0.5, update='logodds', hit=0.7, miss=0.4,
                  clamp_min=0.12, clamp_max=0.97, occupied_threshold=0.5, count_hits=1, count_misses=1,
-                 region_occupied_min=2, region_free_fraction=0.25):
+                 region_occupied_min=2, region_free_fraction=0.25, keep_obstacles=False):
         self._args = dict(lo=lo, hi=hi, cell_res=cell_res, region_res=region_res, update=update, hit=hit,
                           miss=miss, clamp_min=clamp_min, clamp_max=clamp_max,
                           occupied_threshold=occupied_threshold, count_hits=count_hits,
                           count_misses=count_misses, region_occupied_min=region_occupied_min,
-                          region_free_fraction=region_free_fraction)
+                          region_free_fraction=region_free_fraction, keep_obstacles=keep_obstacles)
         ratio = region_res / cell_res
         self.ratio = int(round(ratio))
         if self.ratio < 1 or abs(ratio - self.ratio) > 1e-6:
@@ -123,6 +128,8 @@ class OccupancyGrid:
             self._misses = np.zeros(n, dtype=np.int32)
         self._region_occ = np.zeros(self.regions.size, dtype=np.int32)
         self._region_free = np.zeros(self.regions.size, dtype=np.int32)
+        # Cells ever OCCUPIED (keep_obstacles), for the planning mask only
+        self._ever_occupied = np.zeros(n, dtype=bool) if keep_obstacles else None
         self._status = None
         self._passable_key = None
         self._passable = None
@@ -205,6 +212,8 @@ class OccupancyGrid:
         # Few Cells change state per scan once the map settles, so np.add.at stays cheap.
         np.add.at(self._region_occ, region, (new == OCCUPIED).astype(np.int32) - (old == OCCUPIED))
         np.add.at(self._region_free, region, (new == FREE).astype(np.int32) - (old == FREE))
+        if self._ever_occupied is not None:
+            self._ever_occupied[idx[new == OCCUPIED]] = True
         self._status = None
         self._passable_key = None
 
@@ -238,6 +247,8 @@ class OccupancyGrid:
             self._misses[:] = np.where(flat == FREE, self.count_misses, 0)
         occ, free = self.recount()
         self._region_occ[:], self._region_free[:] = occ.reshape(-1), free.reshape(-1)
+        if self._ever_occupied is not None:
+            self._ever_occupied[:] = flat == OCCUPIED
         self._status = None
         self._passable_key = None
 
@@ -326,6 +337,8 @@ class OccupancyGrid:
             self._occ_pad = np.zeros((nx + pad_lo + pad_hi, ny, nz), dtype=bool)
         occ = self._occ_pad
         np.equal(self._state.reshape(nx, ny, nz), OCCUPIED, out=occ[pad_lo:pad_lo + nx])
+        if self._ever_occupied is not None:
+            occ[pad_lo:pad_lo + nx] |= self._ever_occupied.reshape(nx, ny, nz)
         # x: the nearest occupied Cell along x for each (Region x, Cell y, Cell z), as a rank into
         # the sorted gaps; writing far ranks first lets near ones overwrite them.
         order = np.argsort(gap, kind='stable')
@@ -370,8 +383,9 @@ class OccupancyGrid:
         return out
 
     def passable(self, radius=0.25, margin=DEFAULT_MARGIN):
-        """The planning mask: FREE Regions farther than radius + margin from every OCCUPIED Cell and
-        from the faces of the map volume (the floor among them).
+        """The planning mask: FREE Regions farther than radius + margin from every OCCUPIED Cell (with
+        keep_obstacles: every Cell once OCCUPIED) and from the faces of the map volume (the floor
+        among them).
 
         Args:
             radius (float): quadrotor radius [m].

@@ -167,6 +167,26 @@ def test_passable_next_to_and_away_from_an_occupied_cell():
     assert g.passable(radius=0.14, margin=0.1)[3, 4, 2]
 
 
+@pytest.mark.parametrize('keep', [False, True])
+def test_a_surface_hit_and_then_passed_over_in_its_cell_stays_an_obstacle_only_with_keep_obstacles(keep):
+    # A table top at z = 0.75 m inside the Cell 0.7-0.8 m: a beam tilted down hits it, then beams
+    # over it (in the same Cell) pass through and make the Cell FREE again.
+    g = OccupancyGrid([0, 0, 0], [2.5, 2.5, 1.5], keep_obstacles=keep)
+    g.integrate([0.05, 1.05, 0.77], [[1.25, 1.05, 0.74]])
+    top = cell(g, [1.25, 1.05, 0.74])
+    assert g.cell_state()[top] == OCCUPIED
+    region = (2, 2, 1)   # centre (1.25, 1.25, 0.75), 0.15 m from the Cell, 0.75 m from every face
+    assert not g.passable(radius=0.36, margin=0.15)[region]
+    for _ in range(3):   # level beams through the whole Region, the top's Cell among them
+        for y in (1.05, 1.15, 1.25, 1.35, 1.45):
+            for z in (0.55, 0.65, 0.78, 0.85, 0.95):
+                g.integrate([0.05, y, z], EMPTY, clear_ends=[[2.45, y, z]])
+    assert g.cell_state()[top] == FREE and g.region_status()[region] == FREE   # the map forgot it
+    assert g.passable(radius=0.36, margin=0.15)[region] == (not keep)      # the planner does not
+    g.set_cell_state(np.zeros(g.cells.shape, np.uint8))   # a replayed map starts without memory
+    assert g.region_status()[region] == UNKNOWN
+
+
 @pytest.mark.parametrize('cell_res, region_res, radius, margin', [
     (0.1, 0.5, 0.25, 0.1), (0.25, 0.5, 0.25, 0.1), (0.1, 0.3, 0.4, 0.05), (0.2, 0.2, 0.25, 0.0)])
 def test_inflation_matches_brute_force_box_distance(cell_res, region_res, radius, margin):

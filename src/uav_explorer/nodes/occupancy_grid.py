@@ -40,6 +40,7 @@ PARAMS = Spec('occupancy_grid', [
           one_of('canny', 'neighbour')),
     Param('quadrotor_radius', float, '[m] occupied space is inflated by it for planning', non_negative),
     Param('inflation_margin', float, '[m] tracking-error allowance added to the radius', non_negative),
+    Param('keep_obstacles', bool, 'a Cell once occupied stays an obstacle for planning (not for coverage)'),
     Param('clear_range', float, '[m] how far a beam without return clears', positive),
     Param('grid_period', float, "[s] sim time between Region grid and coverage messages, a multiple of the sim's "
           'sync period', positive),
@@ -86,7 +87,7 @@ class OccupancyGridNode:
                 miss=P['sensor_model/miss'], clamp_min=P['sensor_model/min'], clamp_max=P['sensor_model/max'],
                 occupied_threshold=P['occupied_threshold'], count_hits=P['counts/hits'],
                 count_misses=P['counts/misses'], region_occupied_min=P['region/occupied_min'],
-                region_free_fraction=P['region/free_fraction'])
+                region_free_fraction=P['region/free_fraction'], keep_obstacles=P['keep_obstacles'])
         except (ValueError, TypeError) as e:
             fatal('bad parameter: %s' % e)
         self.method = P['frontier_method']
