@@ -8,11 +8,10 @@ occupied_threshold: 0.5
 counts: {hits: 1, misses: 1}
 region: {occupied_min: 2, free_fraction: 0.25}
 frontier_method: canny       # or: neighbour
-quadrotor_radius: 0.36       # [m] the bounding circle of the 0.5 x 0.5 m frame (urdf/quadrotor.urdf):
-                             # its half-width, 0.25, let a corner touch a pillar the path passed
-                             # 0.49 m from (pillar_hall, random_walk, seed 0, t = 134 s)
+quadrotor_radius: 0.25       # [m] the frame's half-width (its corners reach 0.354 m: see README, "The
+                             # new-world study"; 0.36 closed the office's 1.6 m doors to the planner)
 inflation_margin: 0.15       # [m] tracking error allowance on top of the radius
-keep_obstacles: true         # a Cell once occupied stays an obstacle for planning (grid.py): a desk
+keep_obstacles: true         # a Region once Occupied stays out of the planning mask (grid.py): a desk
                              # top hit by tilted beams, then cleared by beams over it in the same
                              # 0.1 m Cell, was flown into (office, frontier_random, seed 1, t = 292 s)
 clear_range: 10.0            # [m]

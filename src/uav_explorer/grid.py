@@ -24,11 +24,12 @@ Planning mask (:meth:`OccupancyGrid.passable`): FREE Regions whose centre is far
 ``radius + margin`` from every OCCUPIED Cell (the Cell taken as its whole box), i.e. outside the
 Minkowski sum of the occupied Cells and the quadrotor's bounding sphere. Computed exactly by a
 separable lower-envelope pass over the Cell grid evaluated only at Region centres. With
-``keep_obstacles`` a Cell that has once been OCCUPIED stays an obstacle for this mask even when later
-passes make it FREE (its state, the Region status and every coverage figure still follow the sensor
-model): a surface that lies inside a Cell (a table top at 0.75 m in the Cell 0.7-0.8 m) is hit by beams
-tilted down and "cleared" by beams passing over it in the same Cell, and a planner that forgot it
-flew into it.
+``keep_obstacles`` a Region that has once been OCCUPIED stays out of this mask even when later passes
+make it FREE (the Cells, the Region status and every coverage figure still follow the sensor model):
+a surface that lies inside a Cell (a table top at 0.75 m in the Cell 0.7-0.8 m) is hit by beams tilted
+down and "cleared" by beams passing over it in the same Cell, and a planner that forgot it flew into
+it. It is kept per Region, not per Cell: range noise puts hits one Cell beyond a surface, and Cells
+kept for good would thicken every surface by a Cell, closing 1.6 m doors to a 0.5 m Region grid.
 """
 import logging
 import math
@@ -128,8 +129,8 @@ class OccupancyGrid:
             self._misses = np.zeros(n, dtype=np.int32)
         self._region_occ = np.zeros(self.regions.size, dtype=np.int32)
         self._region_free = np.zeros(self.regions.size, dtype=np.int32)
-        # Cells ever OCCUPIED (keep_obstacles), for the planning mask only
-        self._ever_occupied = np.zeros(n, dtype=bool) if keep_obstacles else None
+        # Regions ever OCCUPIED (keep_obstacles), for the planning mask only
+        self._ever_occupied = np.zeros(self.regions.size, dtype=bool) if keep_obstacles else None
         self._status = None
         self._passable_key = None
         self._passable = None
@@ -213,7 +214,7 @@ class OccupancyGrid:
         np.add.at(self._region_occ, region, (new == OCCUPIED).astype(np.int32) - (old == OCCUPIED))
         np.add.at(self._region_free, region, (new == FREE).astype(np.int32) - (old == FREE))
         if self._ever_occupied is not None:
-            self._ever_occupied[idx[new == OCCUPIED]] = True
+            self._ever_occupied[region[self._region_occ[region] >= self.region_occupied_min]] = True
         self._status = None
         self._passable_key = None
 
@@ -248,7 +249,7 @@ class OccupancyGrid:
         occ, free = self.recount()
         self._region_occ[:], self._region_free[:] = occ.reshape(-1), free.reshape(-1)
         if self._ever_occupied is not None:
-            self._ever_occupied[:] = flat == OCCUPIED
+            self._ever_occupied[:] = self._region_occ >= self.region_occupied_min
         self._status = None
         self._passable_key = None
 
@@ -318,7 +319,7 @@ class OccupancyGrid:
 
     def _near_occupied(self, radius, margin):
         """(rx, ry, rz) bool: Region centre within radius + margin of an OCCUPIED Cell's box or of a
-        face of the map volume."""
+        face of the map volume, or (keep_obstacles) the Region once OCCUPIED."""
         key = (float(radius), float(margin))
         if self._passable_key == key:
             return self._passable
@@ -337,8 +338,6 @@ class OccupancyGrid:
             self._occ_pad = np.zeros((nx + pad_lo + pad_hi, ny, nz), dtype=bool)
         occ = self._occ_pad
         np.equal(self._state.reshape(nx, ny, nz), OCCUPIED, out=occ[pad_lo:pad_lo + nx])
-        if self._ever_occupied is not None:
-            occ[pad_lo:pad_lo + nx] |= self._ever_occupied.reshape(nx, ny, nz)
         # x: the nearest occupied Cell along x for each (Region x, Cell y, Cell z), as a rank into
         # the sorted gaps; writing far ranks first lets near ones overwrite them.
         order = np.argsort(gap, kind='stable')
@@ -361,6 +360,8 @@ class OccupancyGrid:
             index = [None, None, None]
             index[axis] = slice(None)
             near = near | close[tuple(index)]
+        if self._ever_occupied is not None:
+            near = near | self._ever_occupied.reshape(self.regions.shape)
         self._passable_key, self._passable = key, near
         return near
 
@@ -383,8 +384,8 @@ class OccupancyGrid:
         return out
 
     def passable(self, radius=0.25, margin=DEFAULT_MARGIN):
-        """The planning mask: FREE Regions farther than radius + margin from every OCCUPIED Cell (with
-        keep_obstacles: every Cell once OCCUPIED) and from the faces of the map volume (the floor
+        """The planning mask: FREE Regions (with keep_obstacles: never OCCUPIED) farther than
+        radius + margin from every OCCUPIED Cell and from the faces of the map volume (the floor
         among them).
 
         Args:

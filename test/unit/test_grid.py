@@ -169,22 +169,30 @@ def test_passable_next_to_and_away_from_an_occupied_cell():
 
 @pytest.mark.parametrize('keep', [False, True])
 def test_a_surface_hit_and_then_passed_over_in_its_cell_stays_an_obstacle_only_with_keep_obstacles(keep):
-    # A table top at z = 0.75 m inside the Cell 0.7-0.8 m: a beam tilted down hits it, then beams
-    # over it (in the same Cell) pass through and make the Cell FREE again.
+    # A table top at z = 0.75 m inside the Cells 0.7-0.8 m: beams tilted down hit it (two Cells: the
+    # Region is Occupied), then beams over it, in the same Cells, make them FREE again.
     g = OccupancyGrid([0, 0, 0], [2.5, 2.5, 1.5], keep_obstacles=keep)
-    g.integrate([0.05, 1.05, 0.77], [[1.25, 1.05, 0.74]])
-    top = cell(g, [1.25, 1.05, 0.74])
-    assert g.cell_state()[top] == OCCUPIED
-    region = (2, 2, 1)   # centre (1.25, 1.25, 0.75), 0.15 m from the Cell, 0.75 m from every face
-    assert not g.passable(radius=0.36, margin=0.15)[region]
-    for _ in range(3):   # level beams through the whole Region, the top's Cell among them
-        for y in (1.05, 1.15, 1.25, 1.35, 1.45):
-            for z in (0.55, 0.65, 0.78, 0.85, 0.95):
-                g.integrate([0.05, y, z], EMPTY, clear_ends=[[2.45, y, z]])
-    assert g.cell_state()[top] == FREE and g.region_status()[region] == FREE   # the map forgot it
-    assert g.passable(radius=0.36, margin=0.15)[region] == (not keep)      # the planner does not
+    g.integrate([0.05, 1.05, 0.77], [[1.15, 1.05, 0.74], [1.35, 1.05, 0.74]])
+    region = (2, 2, 1)   # x, y 1.0-1.5, z 0.5-1.0: 0.75 m from every face of the map
+    assert g.region_status()[region] == OCCUPIED and not g.passable(radius=0.25, margin=0.15)[region]
+
+    def pass_over():   # level beams through the whole Region, the top's Cells among them
+        for _ in range(3):
+            for y in (1.05, 1.15, 1.25, 1.35, 1.45):
+                for z in (0.55, 0.65, 0.78, 0.85, 0.95):
+                    g.integrate([0.05, y, z], EMPTY, clear_ends=[[2.45, y, z]])
+    pass_over()
+    assert g.region_status()[region] == FREE and not (g.cell_state() == OCCUPIED).any()   # the map forgot it
+    assert g.passable(radius=0.25, margin=0.15)[region] == (not keep)                     # the planner does not
+    assert g.inflated(radius=0.25, margin=0.15)[region] == keep
+    # One stray hit (range noise one Cell beyond a surface) does not make a Region Occupied, so it is
+    # not kept: surfaces are not thickened for the planner.
+    g = OccupancyGrid([0, 0, 0], [2.5, 2.5, 1.5], keep_obstacles=keep)
+    g.integrate([0.05, 1.05, 0.77], [[1.15, 1.05, 0.74]])
+    pass_over()
+    assert g.passable(radius=0.25, margin=0.15)[region]
     g.set_cell_state(np.zeros(g.cells.shape, np.uint8))   # a replayed map starts without memory
-    assert g.region_status()[region] == UNKNOWN
+    assert g.region_status()[region] == UNKNOWN and not g.inflated()[region]
 
 
 @pytest.mark.parametrize('cell_res, region_res, radius, margin', [
