@@ -40,7 +40,7 @@ PARAMS = Spec('occupancy_grid', [
           one_of('canny', 'neighbour')),
     Param('quadrotor_radius', float, '[m] occupied space is inflated by it for planning', non_negative),
     Param('inflation_margin', float, '[m] tracking-error allowance added to the radius', non_negative),
-    Param('keep_obstacles', bool, 'a Cell once occupied stays an obstacle for planning (not for coverage)'),
+    Param('keep_obstacles', bool, 'a Region once Occupied stays out of the planning mask (not of coverage)'),
     Param('clear_range', float, '[m] how far a beam without return clears', positive),
     Param('grid_period', float, "[s] sim time between Region grid and coverage messages, a multiple of the sim's "
           'sync period', positive),
