@@ -8,4 +8,8 @@ goal_tolerance: 0.15         # [m]
 yaw_mode: hold               # or travel
 yaw_gain: 1.0
 max_yaw_rate: 1.0
+brake_speed: 0.0             # [m/s] a plan that turns the quadrotor round above this speed starts with a hover;
+                             # 0: the paper's law, as docs/reproduction was recorded (controller_brake.yaml: 0.8)
+brake_release: 0.2           # [m/s] ... which ends below this speed (controller.ReversalBrake)
+brake_near: 0.3              # [m] ... and only near an Occupied Region of the plan's region_grid
 lockstep: true               # acknowledge control ticks on `processed` for the sim's back-pressure

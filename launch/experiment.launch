@@ -5,6 +5,7 @@
   <arg name="world" default="single_target" doc="a name in config/worlds or a path to a world YAML"/>
   <arg name="strategy" default="frontier_random" doc="a registered strategy (the README's parameter table lists their blocks) or module:Class"/>
   <arg name="nbv_params" default="" doc="a YAML file of nbv_planner parameters loaded over config/nbv_planner.yaml (say a strategy's block); relative to where roslaunch was typed"/>
+  <arg name="brake" default="false" doc="the controller hovers before a turn-back near an obstacle (config/controller_brake.yaml), for cluttered worlds; false: the paper's law, as docs/reproduction was recorded"/>
   <arg name="seed" default="0"/>
   <arg name="duration" default="570" doc="[s] of sim time"/>
   <arg name="out" default="results/trial" doc="the trial directory"/>
@@ -33,6 +34,7 @@
     <arg name="world" value="$(arg world)"/>
     <arg name="strategy" value="$(arg strategy)"/>
     <arg name="seed" value="$(arg seed)"/>
+    <arg name="brake" value="$(arg brake)"/>
     <arg name="nbv_params" value="$(eval '' if not arg('nbv_params') else arg('nbv_params') if arg('nbv_params').startswith('/') else env('PWD') + '/' + arg('nbv_params'))"/>
   </include>
 

@@ -146,6 +146,95 @@ class PathFollower:
         return v, False
 
 
+class ReversalBrake:
+    """Hovers first when a new path would turn the quadrotor round at speed.
+
+    A replan can send the quadrotor back the way it came. The P-law then commands the reverse
+    velocity at once, and while the vehicle decelerates (about 2 m/s^2) its momentum carries it on
+    along the old direction, now pulled sideways towards the new path's first turn: on
+    pillar_hall/random_walk/0 that cut took the frame from the planned 0.45 m to 0.33 m of a pillar,
+    and its corner (0.354 m out) touched. Braking first keeps the overshoot on the old path, which
+    was planned clear.
+
+    The rule: at the first command of a new path, if the quadrotor is faster than ``speed``, the
+    command points more than 90 degrees away from its motion and an obstacle is near (the caller
+    says; see :func:`obstacle_near`), command zero velocity until it is slower than ``release``; then
+    follow the path. ``speed`` 0 turns the brake off. Far from obstacles a turn-back costs nothing and
+    the brake would only slow the exploration down: random walk turns back about once a second.
+
+    Args:
+        speed (float): [m/s] brake above this speed; 0 never brakes.
+        release (float): [m/s] follow the path again below this speed; < speed.
+    """
+
+    def __init__(self, speed=0.8, release=0.2):
+        if speed < 0 or release <= 0 or (speed > 0 and release >= speed):
+            raise ValueError('ReversalBrake needs speed 0 (off) or speed > release > 0, got speed %r, '
+                             'release %r' % (speed, release))
+        self.speed = float(speed)
+        self.release = float(release)
+        self.armed = False
+        self.braking = False
+        self.brakes = 0
+
+    def new_path(self):
+        """A new path came: its first command decides whether to brake."""
+        self.armed = True
+        self.braking = False
+
+    def filter(self, command, velocity, near=True):
+        """The command to send this tick.
+
+        Args:
+            command (np.ndarray): (3,) the follower's world-frame velocity [m/s].
+            velocity (array-like): (3,) the quadrotor's world-frame velocity [m/s].
+            near (bool or callable): an obstacle is near (a callable is asked only when the rest of
+                the rule holds).
+
+        Returns:
+            tuple: (velocity (3,) [m/s], braking bool).
+        """
+        v = np.asarray(velocity, dtype=np.float64)
+        speed = float(np.linalg.norm(v))
+        if self.armed:
+            self.armed = False
+            if (self.speed > 0 and speed > self.speed and float(np.dot(command, v)) < 0.0
+                    and (near() if callable(near) else near)):
+                self.braking = True
+                self.brakes += 1
+        if self.braking and speed < self.release:
+            self.braking = False
+        if self.braking:
+            return np.zeros(3), True
+        return command, False
+
+
+def obstacle_near(occupied, origin, res, position, distance):
+    """Whether an Occupied Region lies within ``distance`` of a point.
+
+    Args:
+        occupied (np.ndarray): (nx, ny, nz) bool, the Occupied Regions of a RegionGrid.
+        origin (array-like): (3,) [m] min corner of Region (0, 0, 0).
+        res (float): [m] Region edge.
+        position (array-like): (3,) [m] the point.
+        distance (float): [m] >= 0.
+
+    Returns:
+        bool: True when the box of some Occupied Region is at most ``distance`` from the point.
+    """
+    p = (np.asarray(position, dtype=np.float64) - np.asarray(origin, dtype=np.float64)) / res
+    d = distance / res
+    lo = np.maximum(np.floor(p - d).astype(np.int64), 0)
+    hi = np.minimum(np.floor(p + d).astype(np.int64) + 1, occupied.shape)
+    if np.any(hi <= lo):
+        return False
+    idx = np.argwhere(occupied[lo[0]:hi[0], lo[1]:hi[1], lo[2]:hi[2]]) + lo
+    if not len(idx):
+        return False
+    gap = np.maximum(np.maximum(idx - p, p - (idx + 1)), 0.0)    # per axis, to each box [Regions]
+    return bool(np.min(np.einsum('ij,ij->i', gap, gap)) <= d * d)
+
+
 def wrap_angle(a):
     """An angle [rad] wrapped to [-pi, pi)."""
     return (a + math.pi) % (2 * math.pi) - math.pi

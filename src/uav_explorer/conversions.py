@@ -83,6 +83,13 @@ def odometry_position(msg):
     return np.array([p.x, p.y, p.z])
 
 
+def odometry_world_velocity(msg):
+    """(3,) linear velocity [m/s] of a nav_msgs/Odometry in its header's frame (the twist rotated out of
+    child_frame_id by the pose's orientation)."""
+    q, v = msg.pose.pose.orientation, msg.twist.twist.linear
+    return geometry.quaternion_to_matrix((q.x, q.y, q.z, q.w)) @ np.array([v.x, v.y, v.z])
+
+
 def odometry_yaw(msg):
     q = msg.pose.pose.orientation
     return float(geometry.yaw_of((q.x, q.y, q.z, q.w)))

@@ -52,7 +52,7 @@ CONNECT_TIMEOUT = 10
 STOP_WAIT = 60.0
 
 #: Settings that make two trials of the same world, strategy and seed comparable.
-SETTINGS = ('duration', 'record')
+SETTINGS = ('duration', 'record', 'brake')
 
 
 class SweepError(ValueError):
@@ -119,7 +119,10 @@ def check_args(a):
 
 
 def settings_of(a):
-    return {'duration': float(a.duration), 'record': bool(a.record)}
+    settings = {'duration': float(a.duration), 'record': bool(a.record)}
+    if a.brake:  # only when set, so a sweep made before the option resumes with its settings
+        settings['brake'] = True
+    return settings
 
 
 def same_duration(summary, duration):
@@ -187,7 +190,7 @@ class Trial:
 
     def spec(self):
         return {'name': self.name, 'world': self.world, 'strategy': self.strategy, 'seed': self.seed,
-                'duration': float(self.a.duration), 'record': bool(self.a.record)}
+                'duration': float(self.a.duration), 'record': bool(self.a.record), 'brake': bool(self.a.brake)}
 
     def write_result(self, tar):
         """Writes what a worker sent back (the bytes of a tar of ``trial/`` and ``logs/``): the
@@ -537,6 +540,8 @@ def parser():
     ap.add_argument('--retries', type=int, default=1, help='runs more of a failed trial')
     ap.add_argument('--timeout', type=float, default=None, help='[s] wall per trial (default 2 x duration + 600)')
     ap.add_argument('--record', action='store_true', help='record run.bag in every trial')
+    ap.add_argument('--brake', action='store_true', help="trials with brake:=true: the controller hovers before "
+                    "a turn-back near an obstacle (for cluttered worlds; without it, the paper's law)")
     ap.add_argument('--no-report', action='store_true', help='do not write the report at the end')
     return ap
 

@@ -91,10 +91,11 @@ def trial_environ(environ):
 
 def launch_args(spec, out):
     """The trial command's name:=value arguments for a trial spec (dict: world, strategy, seed,
-    duration, record)."""
+    duration, record, brake)."""
     return ['world:=' + spec['world'], 'strategy:=' + spec['strategy'], 'seed:=%d' % spec['seed'],
             'duration:=%g' % spec['duration'], 'out:=' + out, 'overwrite:=true',
-            'record:=%s' % ('true' if spec.get('record') else 'false')]
+            'record:=%s' % ('true' if spec.get('record') else 'false'),
+            'brake:=%s' % ('true' if spec.get('brake') else 'false')]
 
 
 def run_trial(spec, version, abort=None, timeout=None, topic=None, work_root=None):

@@ -53,7 +53,7 @@ OPTIONAL_DIED = re.compile(r'^\[(?P<name>[^\]]+)\] process has died \[pid \d+, e
 INTERRUPTED_AT = re.compile(r'interrupted at t=(?P<t>[0-9.]+) s')
 PROGRESS_AT = re.compile(r'progress: t=(?P<t>[0-9.]+)/')
 #: launch arguments that are booleans
-BOOLEANS = ('overwrite', 'gui', 'rviz', 'record')
+BOOLEANS = ('overwrite', 'gui', 'rviz', 'record', 'brake')
 #: [s] wall time roslaunch gets to stop its nodes after our SIGINT before we kill what is left
 STOP_GRACE = 25.0
 #: the environment variable every process of a trial carries (tests find strays by it)

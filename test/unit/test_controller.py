@@ -123,3 +123,84 @@ def test_yaw_rate_hold_and_travel():
     assert controller.yaw_rate(1.0, [0.01, 0, 0], 'travel') == 0.0
     with pytest.raises(ValueError):
         controller.yaw_rate(0.0, [1, 0, 0], 'spin')
+
+
+def fly_reversal(brake, a_max=2.0, dt=0.05, steps=200):
+    """pillar_hall/random_walk/0 at t = 133.25 s, on a vehicle that accelerates at most a_max: flying
+    +y at 1.15 m/s 0.45 m beside a pillar, a new plan turns back and west, round the pillar's side.
+    Returns the smallest gap [m] from the quadrotor's centre to the pillar's surface."""
+    pillar, radius = np.array([5.0, 7.0]), 0.3
+    path = densify(np.array([[5.72, 6.59, 3.25], [5.75, 6.25, 3.25], [5.25, 6.25, 3.25], [4.75, 6.25, 3.25],
+                             [4.25, 6.25, 3.25], [4.25, 6.75, 3.25]]))
+    f = PathFollower(lookahead=0.6, gain=1.6)
+    brake.new_path()
+    p, v, gap = path[0].copy(), np.array([0.0, 1.15, 0.0]), np.inf
+    for _ in range(steps):
+        c, _ = f.command(path, p)
+        c, braking = brake.filter(c, v)
+        if braking:
+            f.reset()
+        dv = c - v
+        n = np.linalg.norm(dv)
+        if n > a_max * dt:
+            dv *= a_max * dt / n
+        v = v + dv
+        p = p + v * dt
+        gap = min(gap, np.linalg.norm(p[:2] - pillar) - radius)
+    return gap
+
+
+def test_the_reversal_brake_keeps_the_frame_corner_off_the_pillar():
+    corner = 0.354  # a 0.5 x 0.5 m frame's corner from its centre
+    off = controller.ReversalBrake(speed=0.0)
+    assert fly_reversal(off) < corner and off.brakes == 0        # the cut that touched
+    on = controller.ReversalBrake(speed=0.8, release=0.2)
+    assert fly_reversal(on) > corner + 0.03 and on.brakes == 1
+
+
+def test_the_reversal_brake_only_acts_on_a_new_path_that_turns_back_at_speed():
+    b = controller.ReversalBrake(speed=0.8, release=0.2)
+    ahead, back = np.array([1.0, 0, 0]), np.array([-1.0, 0, 0])
+    b.new_path()
+    v, braking = b.filter(ahead, [1.5, 0, 0])                     # same way: follows
+    assert not braking and v is ahead
+    b.new_path()
+    assert not b.filter(back, [0.7, 0, 0])[1]                     # turns back, but slowly
+    assert not b.filter(back, [1.5, 0, 0])[1]                     # fast, but not the first command
+    b.new_path()
+    v, braking = b.filter(back, [1.5, 0, 0])
+    assert braking and np.all(v == 0) and b.brakes == 1
+    assert b.filter(back, [0.5, 0, 0])[1]                         # hovers until below release
+    v, braking = b.filter(back, [0.1, 0, 0])
+    assert not braking and v is back
+    assert not b.filter(back, [1.5, 0, 0])[1]                     # and the path is followed from then on
+
+
+def test_the_reversal_brake_refuses_a_release_not_below_its_speed():
+    with pytest.raises(ValueError, match='release'):
+        controller.ReversalBrake(speed=0.5, release=0.5)
+    controller.ReversalBrake(speed=0.0, release=0.2)              # off
+
+
+def test_obstacle_near_measures_to_the_occupied_region_boxes():
+    occupied = np.zeros((4, 4, 2), dtype=bool)
+    occupied[2, 1, 0] = True                 # the box [1.0, 1.5] x [0.5, 1.0] x [0, 0.5] at res 0.5
+    near = controller.obstacle_near
+    assert near(occupied, (0, 0, 0), 0.5, (1.25, 0.75, 0.25), 0.0)          # inside
+    assert near(occupied, (0, 0, 0), 0.5, (1.25, 1.39, 0.25), 0.4)          # 0.39 m off a face
+    assert not near(occupied, (0, 0, 0), 0.5, (1.25, 1.41, 0.25), 0.4)
+    assert near(occupied, (0, 0, 0), 0.5, (1.78, 1.28, 0.25), 0.4)          # 0.28 * sqrt 2 = 0.396 m off an edge
+    assert not near(occupied, (0, 0, 0), 0.5, (1.8, 1.3, 0.25), 0.4)        # 0.424 m
+    assert not near(occupied, (0, 0, 0), 0.5, (9.0, 9.0, 9.0), 0.4)          # outside the grid
+    assert not near(np.zeros_like(occupied), (0, 0, 0), 0.5, (1.25, 0.75, 0.25), 1.0)
+
+
+def test_the_reversal_brake_does_not_act_far_from_obstacles():
+    b = controller.ReversalBrake(speed=0.8, release=0.2)
+    b.new_path()
+    asked = []
+    v, braking = b.filter(np.array([-1.0, 0, 0]), [1.5, 0, 0], near=lambda: asked.append(1) or False)
+    assert not braking and asked == [1] and b.brakes == 0
+    b.new_path()
+    b.filter(np.array([1.0, 0, 0]), [1.5, 0, 0], near=lambda: asked.append(2) or True)
+    assert asked == [1]                      # not asked when the rest of the rule does not hold

@@ -20,10 +20,11 @@ FAKE = textwrap.dedent('''\
     out = args['out']
     log = os.environ['FAKE_LOG']
     with open(log, 'a') as f:
-        f.write('%%s/%%s/%%s %%d %%s %%s\\n' %% (args['world'], args['strategy'], args['seed'], os.getpid(),
+        f.write('%%s/%%s/%%s %%d %%s %%s brake=%%s\\n' %% (args['world'], args['strategy'], args['seed'], os.getpid(),
                                            os.environ['ROS_MASTER_URI'],
                                            ','.join('%%s=%%s' %% (k, os.environ.get(k)) for k in sorted(os.environ)
-                                                    if k.endswith(('_NUM_THREADS', 'TRIM_THRESHOLD_')))))
+                                                    if k.endswith(('_NUM_THREADS', 'TRIM_THRESHOLD_'))),
+                                           args.get('brake')))
     mode = os.environ.get('FAKE_MODE', 'ok')
     name = '%%s/%%s/%%s' %% (args['world'], args['strategy'], args['seed'])
     attempts = open(log).read().count(name + ' ')
@@ -125,6 +126,18 @@ def test_each_trial_has_its_own_master_and_a_rerun_runs_nothing(fake, capsys):
     a.seeds = 3
     assert sweep.run(a) == 0
     assert len(calls(fake)) == 6
+
+
+def test_brake_reaches_every_trial_and_is_a_setting_of_the_sweep(fake):
+    out = fake / 'out'
+    assert sweep.run(args(out)) == 0
+    assert {line.split()[-1] for line in calls(fake)} == {'brake=false'}   # the paper's law by default
+    with pytest.raises(sweep.SweepError, match='other settings'):
+        sweep.run(args(out, '--brake'))                                   # not mixed into one sweep
+    braked = fake / 'braked'
+    assert sweep.run(args(braked, '--brake')) == 0
+    assert {line.split()[-1] for line in calls(fake)[4:]} == {'brake=true'}
+    assert json.load(open(braked / 'sweep.json'))['settings']['brake'] is True
 
 
 def test_a_failed_trial_is_retried_once(fake, monkeypatch):

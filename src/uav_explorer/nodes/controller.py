@@ -1,9 +1,13 @@
 """The `controller` node: the paper's P-controller with sigmoid scaling (§III-E) → cmd_vel."""
 import threading
 
+import numpy as np
+
 import rospy
 from geometry_msgs.msg import Twist, Vector3
 from nav_msgs.msg import Odometry, Path
+
+from uav_explorer.msg import RegionGrid
 
 from uav_explorer import controller, conversions
 from uav_explorer.nodes.common import Acknowledger, init_node, read_params
@@ -21,6 +25,11 @@ PARAMS = Spec('controller', [
           one_of('hold', 'travel')),
     Param('yaw_gain', float, '[1/s] P gain on the yaw error', positive),
     Param('max_yaw_rate', float, '[rad/s] yaw-rate limit', positive),
+    Param('brake_speed', float, '[m/s] a new plan that turns the quadrotor round above this speed starts '
+          'with a hover (controller.ReversalBrake); 0: never', non_negative),
+    Param('brake_release', float, '[m/s] the hover ends below this speed', positive),
+    Param('brake_near', float, '[m] ... and only when an Occupied Region (region_grid of the plan\'s stamp) '
+          'is this close', non_negative),
     Param('lockstep', bool, "acknowledge on `processed` (false: the node runs free, as in replay)"),
 ])
 
@@ -39,10 +48,16 @@ class ControllerNode:
     quadrotor to that yaw at ~yaw_gain, limited to ~max_yaw_rate, and holds it afterwards; a plan
     without (the identity orientation, as a Region goal gives) keeps ~yaw_mode.
 
+    A plan that turns the quadrotor round while it is fast and near an obstacle starts with a hover
+    (controller.ReversalBrake): the near test asks the region_grid of the plan's own stamp, the map
+    the plan was made on, so it waits for that grid as it waits for the state (lock-step keeps the
+    result a function of the seed). ~brake_speed 0 is the paper's law, without it.
+
     ROS Parameters: PARAMS above; the defaults are config/controller.yaml's (README, "Parameters").
 
     Subscribed Topics:
-        plan (nav_msgs/Path); ground_truth/state (nav_msgs/Odometry).
+        plan (nav_msgs/Path); ground_truth/state (nav_msgs/Odometry); region_grid
+        (uav_explorer/RegionGrid), unless ~brake_speed is 0.
 
     Published Topics:
         cmd_vel (geometry_msgs/Twist): linear in the yaw-aligned frame; processed.
@@ -54,17 +69,23 @@ class ControllerNode:
         self.step = P['step']
         self.follower = controller.PathFollower(v_max=P['v_max'], lookahead=P['lookahead'], gain=P['gain'],
                                                 goal_tolerance=P['goal_tolerance'])
+        self.brake = controller.ReversalBrake(P['brake_speed'], P['brake_release'])
+        self.brake_near = P['brake_near']
+        self.lockstep = P['lockstep']
+        self.grids = {}        # stamp ns -> (occupied (nx, ny, nz) bool, origin, res), for the brake
+        self.grid = None       # the one of the plan being followed
         self.yaw_mode = P['yaw_mode']
         self.yaw_gain = P['yaw_gain']
         self.max_yaw_rate = P['max_yaw_rate']
         self.path = None
         self.plan_stamp = 0
-        self.tick = None       # (stamp, position, yaw) of the newest control tick
+        self.tick = None       # (stamp, position, yaw, world-frame velocity) of the newest control tick
         self.state_ns = -1     # stamp of the newest state handled
         self.deferred = None   # a plan stamped after state_ns, held until its state has been handled
         self.hold_yaw = None
         self.goal_yaw = None   # the newest plan's goal yaw: turn to it, and hold it from then on
         self.commands = 0
+        self.logged_brakes = 0
         # plan and state callbacks run on different threads: one at a time, so the last command
         # published for a tick is always the one computed from that tick's state and the newest plan
         self.lock = threading.Lock()
@@ -73,23 +94,56 @@ class ControllerNode:
         self.state_sub = rospy.Subscriber('ground_truth/state', Odometry, self.on_state, queue_size=None,
                                           tcp_nodelay=True)
         # it works only at control ticks, so it acknowledges only those (a fifth of the states)
-        self.ack = Acknowledger([self.plan_sub, self.state_sub], upstream='nbv_planner',
+        inputs = [self.plan_sub, self.state_sub]
+        if self.brake.speed > 0:
+            # latched, and published before the plan of its stamp: the brake asks the map the plan was made on
+            inputs.append(rospy.Subscriber('region_grid', RegionGrid, self.on_grid, queue_size=None,
+                                           tcp_nodelay=True))
+        self.ack = Acknowledger(inputs, upstream='nbv_planner',
                                 enabled=P['lockstep'], period_ns=self.period)
 
     def on_plan(self, msg):
         with self.lock:
             self.take_plan(msg)
 
+    def on_grid(self, msg):
+        status, _, _, origin, res = conversions.region_grid_arrays(msg)
+        with self.lock:
+            self.grids[conversions.stamp_ns(msg.header.stamp)] = (status == RegionGrid.OCCUPIED, origin, res)
+            if not self.lockstep:
+                self.grids = {t: g for t, g in self.grids.items() if t == max(self.grids)}
+            if self.deferred is not None and conversions.stamp_ns(self.deferred.header.stamp) <= self.state_ns:
+                plan, self.deferred = self.deferred, None
+                self.take_plan(plan)
+
+    def grid_for(self, ns):
+        """The Occupied Regions (occupied, origin, res) of the grid stamped ns, the one the plan of ns
+        was made on; None while it has not come (lock-step); () when the brake is off or no grid came.
+        Without lock-step (replay) the newest grid stands in."""
+        if self.brake.speed == 0:
+            return ()
+        if ns in self.grids:
+            return self.grids[ns]
+        if self.lockstep:
+            return None
+        return self.grids[max(self.grids)] if self.grids else ()
+
     def take_plan(self, msg):
-        if conversions.stamp_ns(msg.header.stamp) > self.state_ns:
+        ns = conversions.stamp_ns(msg.header.stamp)
+        grid = self.grid_for(ns)
+        if ns > self.state_ns or grid is None:
             self.deferred = msg
             return
+        self.grid = grid
+        for t in [t for t in self.grids if t < ns]:  # later plans have later stamps
+            del self.grids[t]
         points = conversions.path_points(msg)
         yaw = conversions.plan_yaw(msg)
         if yaw is not None:
             self.goal_yaw = yaw
         self.path = controller.densify(points, self.step) if len(points) else None
         self.follower.reset()
+        self.brake.new_path()
         self.plan_stamp = conversions.stamp_ns(msg.header.stamp)
         if self.tick is not None:
             self.command()
@@ -102,7 +156,8 @@ class ControllerNode:
     def take_state(self, msg):
         ns = conversions.stamp_ns(msg.header.stamp)
         if ns % self.period == 0:
-            self.tick = (ns, conversions.odometry_position(msg), conversions.odometry_yaw(msg))
+            self.tick = (ns, conversions.odometry_position(msg), conversions.odometry_yaw(msg),
+                         conversions.odometry_world_velocity(msg))
             if self.hold_yaw is None:
                 self.hold_yaw = self.tick[2]
             self.command()
@@ -113,10 +168,18 @@ class ControllerNode:
             self.take_plan(plan)
 
     def command(self):
-        _, pos, yaw = self.tick
+        _, pos, yaw, vel = self.tick
         if self.path is None:
             return
         v, _ = self.follower.command(self.path, pos)
+        v, braking = self.brake.filter(v, vel, near=lambda: bool(self.grid) and controller.obstacle_near(
+            *self.grid, pos, self.brake_near))
+        if braking:  # the nearest-point search starts again from the path's first point when it ends
+            self.follower.reset()
+            if self.brake.brakes != self.logged_brakes:
+                self.logged_brakes = self.brake.brakes
+                rospy.loginfo('controller: braking before a plan that turns back (#%d, %.2f m/s at %.2f %.2f %.2f)',
+                              self.brake.brakes, float(np.linalg.norm(vel)), *pos)
         if self.goal_yaw is None:
             wz = controller.yaw_rate(yaw, v, mode=self.yaw_mode, hold_yaw=self.hold_yaw, k=self.yaw_gain,
                                      max_rate=self.max_yaw_rate)

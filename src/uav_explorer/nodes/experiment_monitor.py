@@ -80,6 +80,9 @@ class ExperimentMonitor:
         self.end_ns = int(round(self.duration * 1e9))
         self.info = {'world': self.world.name, 'world_file': self.world.path, 'strategy': P['strategy'],
                      'seed': P['seed'], 'duration': self.duration, 'versions': versions()}
+        brake = rospy.get_param('controller/brake_speed', 0.0)  # said only when on: the paper's law is the default
+        if brake:
+            self.info['brake_speed'] = brake
         self.stall_timeout = P['stall_timeout']
         self.service_timeout = P['service_timeout']
         self.save_timeout = P['save_timeout']
