@@ -14,6 +14,9 @@ from uav_explorer.nodes.common import Acknowledger, init_node, read_params
 from uav_explorer.params import Param, Spec, non_negative, one_of, positive
 
 
+#: grids kept for the plans still to come (a plan is stamped with its grid, a few ticks later at most)
+GRIDS_KEPT = 64
+
 PARAMS = Spec('controller', [
     Param('rate', float, '[Hz] control ticks on sim time (a divisor of the sync rate)', positive),
     Param('v_max', float, '[m/s] speed limit', positive),
@@ -107,11 +110,18 @@ class ControllerNode:
             self.take_plan(msg)
 
     def on_grid(self, msg):
-        status, _, _, origin, res = conversions.region_grid_arrays(msg)
+        try:
+            status, _, _, origin, res = conversions.region_grid_arrays(msg)
+            grid = (status == RegionGrid.OCCUPIED, origin, res)
+        except ValueError as e:  # the plan of this stamp still goes on, without the near test
+            rospy.logwarn_throttle(5.0, 'controller: region_grid at %.3f s skipped: %s'
+                                   % (msg.header.stamp.to_sec(), e))
+            grid = ()
         with self.lock:
-            self.grids[conversions.stamp_ns(msg.header.stamp)] = (status == RegionGrid.OCCUPIED, origin, res)
-            if not self.lockstep:
-                self.grids = {t: g for t, g in self.grids.items() if t == max(self.grids)}
+            self.grids[conversions.stamp_ns(msg.header.stamp)] = grid
+            keep = 1 if not self.lockstep else GRIDS_KEPT
+            for t in sorted(self.grids)[:-keep]:
+                del self.grids[t]
             if self.deferred is not None and conversions.stamp_ns(self.deferred.header.stamp) <= self.state_ns:
                 plan, self.deferred = self.deferred, None
                 self.take_plan(plan)
