@@ -117,3 +117,31 @@ def at_times(curves, metric, times):
     grid = np.array([x for x in times if x < end] + [end])
     mean, half = band(curves, grid, metric)
     return list(zip(grid, mean, [None] * len(grid) if half is None else half))
+
+
+def columns(trial_dir):
+    """The column names of a trial's coverage.csv (empty when it is missing or empty)."""
+    try:
+        with open(os.path.join(trial_dir, 'coverage.csv'), newline='') as f:
+            return next(csv.reader(f), [])
+    except OSError:
+        return []
+
+
+def time_to(curve, metric, level):
+    """When a curve first reaches a level: the sim time of the first coverage.csv row at or above it.
+
+    Args:
+        curve (tuple): a :func:`load_curve` result.
+        metric (str): a metric of the curve.
+        level (float): [%] the level.
+
+    Returns:
+        tuple: (time [s], reached bool); a curve that never reaches the level gives its end and
+        False (right-censored: the time is a lower bound).
+    """
+    t, values = curve
+    above = np.flatnonzero(values[metric] >= level)
+    if len(above):
+        return float(t[above[0]]), True
+    return float(t[-1]), False

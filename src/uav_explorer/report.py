@@ -443,7 +443,7 @@ def over_time_markdown(trials, metrics=('mesh_coverage', 'target_completeness'),
     lines = ['', '## Over time', '', 'Mean ± 95 % CI half-width [%] at the given sim time (the last column: '
              'the end of the trials), from coverage.csv. Fig. 6 is `curves_<world>.png`.']
     for metric in metrics:
-        rows = over_time(trials, metric, times, paper)
+        rows = over_time(_with_column(trials, metric), metric, times, paper)
         if not rows:
             continue
         lines += ['', '### %s [%%]' % metric, '']
@@ -455,6 +455,66 @@ def over_time_markdown(trials, metrics=('mesh_coverage', 'target_completeness'),
             lines.append('| %s | %s | %d | %s |' % (r['world'], r['strategy'], r['n'], ' | '.join(cells)))
     return lines
 
+
+
+#: The metric and level [%] of the time-to table: when a strategy has most of the targets' surfaces.
+TIME_TO = ('target_recall_10cm', 90.0)
+#: Metrics of the over-time table, each shown when the trials' coverage.csv have its column.
+OVER_TIME_METRICS = ('mesh_coverage', 'target_completeness', 'target_recall_5cm', 'target_recall_10cm',
+                     'target_fscore_5cm')
+
+
+def _with_column(trials, metric):
+    return [t for t in trials if metric in curves.columns(t['dir'])]
+
+
+def time_to(trials, metric=TIME_TO[0], level=TIME_TO[1], paper=None):
+    """When each cell's trials first reach a level of a metric (coverage.csv), censored at the end.
+
+    A trial that never reaches it counts with its end time, as a lower bound (right-censored). The
+    median is over all of a cell's ok trials, so it is a lower bound too when it falls on a censored
+    trial ("≥" in the markdown); with no censored trial at or under it, it is exact.
+
+    Returns:
+        list of dict: ``world``, ``strategy``, ``n``, ``reached`` (how many), ``median`` [s],
+        ``median_censored`` (bool), ``times`` ([(seed, time, reached)] by seed).
+    """
+    out = []
+    trials = _with_column(trials, metric)
+    worlds, strategies = _layout(trials, paper) if trials else ([], [])
+    for w in worlds:
+        for s in strategies:
+            rows = []
+            for t in _ok(trials, w, s):
+                c = curves.load_curve(t['dir'], (metric,))
+                if c is not None:
+                    rows.append((t['seed'], *curves.time_to(c, metric, level)))
+            if not rows:
+                continue
+            rows.sort(key=lambda r: (isinstance(r[0], str), r[0]))
+            ordered = sorted(rows, key=lambda r: (r[1], not r[2]))
+            k = (len(ordered) - 1) // 2                       # the lower median: no averaging of a bound
+            out.append({'world': w, 'strategy': s, 'n': len(rows), 'reached': sum(r[2] for r in rows),
+                        'median': ordered[k][1], 'median_censored': any(not r[2] for r in ordered[:k + 1]),
+                        'times': rows})
+    return out
+
+
+def time_to_markdown(trials, metric=TIME_TO[0], level=TIME_TO[1], paper=None):
+    """The markdown section of :func:`time_to` (empty when no trial has the metric's column)."""
+    rows = time_to(trials, metric, level, paper)
+    if not rows:
+        return []
+    lines = ['', '## Time to %g %% %s' % (level, metric), '',
+             'Sim time [s] of the first coverage.csv row at or above %g %%. A trial that never gets there '
+             'counts with its end time, marked "≥": a lower bound (right-censored), and so is a median '
+             'marked "≥". The median of an even n is the lower one.' % level, '',
+             '| world | strategy | n | reached | median [s] | per seed [s] |', '|---|---|---|---|---|---|']
+    for r in rows:
+        per = ', '.join('%s%.0f' % ('' if ok else '≥', t) for _, t, ok in r['times'])
+        lines.append('| %s | %s | %d | %d | %s%.0f | %s |' % (r['world'], r['strategy'], r['n'], r['reached'],
+                                                             '≥' if r['median_censored'] else '', r['median'], per))
+    return lines
 
 
 def write_report(out_dir, paper_path=None):
@@ -477,7 +537,9 @@ def write_report(out_dir, paper_path=None):
     paper = load_paper(paper_path)
     rows = table(trials, paper)
     paths = []
-    md = markdown(out_dir, trials, rows, claims(trials, paper)) + '\n'.join(over_time_markdown(trials, paper=paper)) + '\n'
+    md = (markdown(out_dir, trials, rows, claims(trials, paper))
+          + '\n'.join(over_time_markdown(trials, metrics=OVER_TIME_METRICS, paper=paper)
+                      + time_to_markdown(trials, paper=paper)) + '\n')
     for name, text in (('table.md', md),
                        ('table.csv', csv_text(rows))):
         paths.append(os.path.join(out_dir, name))

@@ -246,3 +246,46 @@ def test_an_interrupted_trial_is_not_counted_as_failed(tmp_path):
     assert (row['n_ok'], row['n_failed'], row['n_interrupted']) == (2, 0, 1)
     text = report.markdown(str(tmp_path), trials, [row], [])
     assert '3 trials (2 ok, 0 failed, 1 interrupted' in text
+
+
+def add_recall_trial(root, world, strategy, seed, recall, step=5.0):
+    """A trial whose coverage.csv has target_recall_10cm = recall[i] at t = i * step."""
+    folder = add_trial(root, world, strategy, seed, curve=False, mesh_coverage=0.9)
+    lines = ['t,mesh_coverage,target_completeness,target_recall_10cm']
+    lines += ['%g,0.5,0.5,%s' % (i * step, '' if r is None else '%g' % r) for i, r in enumerate(recall)]
+    (folder / 'coverage.csv').write_text('\n'.join(lines) + '\n')
+
+
+def test_time_to_90_percent_recall_is_the_first_row_there_and_censored_when_never(tmp_path):
+    add_recall_trial(tmp_path, 'office', 'frontier', 0, [None, 0.5, 0.89, 0.9, 0.95])      # 15 s
+    add_recall_trial(tmp_path, 'office', 'frontier', 1, [None, 0.91, 0.95, 0.97, 0.99])    # 5 s
+    add_recall_trial(tmp_path, 'office', 'frontier', 2, [0.1, 0.2, 0.3, 0.4, 0.5])         # never: >= 20 s
+    add_recall_trial(tmp_path, 'office', 'random_walk', 0, [0.1, 0.2, 0.3, 0.4, 0.5])
+    add_recall_trial(tmp_path, 'office', 'random_walk', 1, [0.1, 0.2, 0.3, 0.4, 0.95])     # 20 s
+    trials = report.load_trials(str(tmp_path))
+    rows = {r['strategy']: r for r in report.time_to(trials)}
+    f = rows['frontier']
+    assert (f['n'], f['reached'], f['median'], f['median_censored']) == (3, 2, 15.0, False)
+    assert f['times'] == [(0, 15.0, True), (1, 5.0, True), (2, 20.0, False)]
+    rw = rows['random_walk']
+    # 20 s reached and 20 s censored: the lower median is the reached one, sorted first
+    assert (rw['reached'], rw['median'], rw['median_censored']) == (1, 20.0, False)
+    text = '\n'.join(report.time_to_markdown(trials))
+    assert '| office | frontier | 3 | 2 | 15 | 15, 5, ≥20 |' in text
+    assert 'right-censored' in text
+
+
+def test_a_censored_median_is_marked_as_a_lower_bound(tmp_path):
+    for seed in range(3):
+        add_recall_trial(tmp_path, 'office', 'predefined', seed, [0.1, 0.95] if seed == 0 else [0.1, 0.2])
+    (row,) = report.time_to(report.load_trials(str(tmp_path)))
+    assert (row['reached'], row['median'], row['median_censored']) == (1, 5.0, True)
+    assert '| office | predefined | 3 | 1 | ≥5 |' in '\n'.join(report.time_to_markdown(report.load_trials(str(tmp_path))))
+
+
+def test_sweeps_without_recall_columns_get_no_time_to_section(tmp_path):
+    trials = sweep(tmp_path, {('single_target', 'frontier'): [0.8, 0.6]})
+    assert report.time_to(trials) == [] and report.time_to_markdown(trials) == []
+    paths = report.write_report(str(tmp_path))
+    md = open(os.path.join(str(tmp_path), 'table.md')).read()
+    assert 'Time to' not in md and 'target_recall_10cm' not in md and paths
