@@ -45,6 +45,12 @@ class BadParamsCheck(unittest.TestCase):
         self.check('nbv_planner', '_strategy:=no_such_module:Mine', "~strategy: strategy 'no_such_module:Mine': module "
                    "'no_such_module' does not import")
 
+    def test_a_brake_release_not_below_the_brake_speed_is_named(self):
+        r = start('controller', '_brake_speed:=0.5', '_brake_release:=0.6')
+        self.assertNotEqual(r.returncode, 0, r.stdout + r.stderr)
+        self.assertIn('~brake_release: must be below ~brake_speed (0.5 m/s), got 0.6', r.stderr)
+        self.assertNotIn('Traceback', r.stdout + r.stderr)
+
     def test_a_world_file_that_does_not_exist_is_named(self):
         self.check('occupancy_grid', '_world:=/nonexistent/room.yaml', '~world: ')
 

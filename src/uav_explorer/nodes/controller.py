@@ -10,7 +10,7 @@ from nav_msgs.msg import Odometry, Path
 from uav_explorer.msg import RegionGrid
 
 from uav_explorer import controller, conversions
-from uav_explorer.nodes.common import Acknowledger, init_node, read_params
+from uav_explorer.nodes.common import Acknowledger, fatal, init_node, read_params
 from uav_explorer.params import Param, Spec, non_negative, one_of, positive
 
 
@@ -72,6 +72,9 @@ class ControllerNode:
         self.step = P['step']
         self.follower = controller.PathFollower(v_max=P['v_max'], lookahead=P['lookahead'], gain=P['gain'],
                                                 goal_tolerance=P['goal_tolerance'])
+        if P['brake_speed'] and P['brake_release'] >= P['brake_speed']:
+            fatal('~brake_release: must be below ~brake_speed (%g m/s), got %g' % (P['brake_speed'],
+                                                                                 P['brake_release']))
         self.brake = controller.ReversalBrake(P['brake_speed'], P['brake_release'])
         self.brake_near = P['brake_near']
         self.lockstep = P['lockstep']
