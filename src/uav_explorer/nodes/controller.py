@@ -72,10 +72,11 @@ class ControllerNode:
         self.step = P['step']
         self.follower = controller.PathFollower(v_max=P['v_max'], lookahead=P['lookahead'], gain=P['gain'],
                                                 goal_tolerance=P['goal_tolerance'])
-        if P['brake_speed'] and P['brake_release'] >= P['brake_speed']:
+        try:  # the PARAMS checks leave one case to ReversalBrake's: a release not below the speed
+            self.brake = controller.ReversalBrake(P['brake_speed'], P['brake_release'])
+        except ValueError:
             fatal('~brake_release: must be below ~brake_speed (%g m/s), got %g' % (P['brake_speed'],
                                                                                  P['brake_release']))
-        self.brake = controller.ReversalBrake(P['brake_speed'], P['brake_release'])
         self.brake_near = P['brake_near']
         self.lockstep = P['lockstep']
         self.grids = {}        # stamp ns -> (occupied (nx, ny, nz) bool, origin, res), for the brake
@@ -125,9 +126,7 @@ class ControllerNode:
             keep = 1 if not self.lockstep else GRIDS_KEPT
             for t in sorted(self.grids)[:-keep]:
                 del self.grids[t]
-            if self.deferred is not None and conversions.stamp_ns(self.deferred.header.stamp) <= self.state_ns:
-                plan, self.deferred = self.deferred, None
-                self.take_plan(plan)
+            self.take_deferred()
 
     def grid_for(self, ns):
         """The Occupied Regions (occupied, origin, res) of the grid stamped ns, the one the plan of ns
@@ -148,8 +147,6 @@ class ControllerNode:
             self.deferred = msg
             return
         self.grid = grid
-        for t in [t for t in self.grids if t < ns]:  # later plans have later stamps
-            del self.grids[t]
         points = conversions.path_points(msg)
         yaw = conversions.plan_yaw(msg)
         if yaw is not None:
@@ -157,7 +154,7 @@ class ControllerNode:
         self.path = controller.densify(points, self.step) if len(points) else None
         self.follower.reset()
         self.brake.new_path()
-        self.plan_stamp = conversions.stamp_ns(msg.header.stamp)
+        self.plan_stamp = ns
         if self.tick is not None:
             self.command()
         self.ack.ack(consumed_ns=self.plan_stamp, commands=self.commands)
@@ -176,7 +173,12 @@ class ControllerNode:
             self.command()
             self.ack.ack(ns, commands=self.commands)
         self.state_ns = ns
-        if self.deferred is not None and conversions.stamp_ns(self.deferred.header.stamp) <= ns:
+        self.take_deferred()
+
+    def take_deferred(self):
+        """Takes the held plan once the state of its stamp has been handled (take_plan holds it again
+        while its grid has not come)."""
+        if self.deferred is not None and conversions.stamp_ns(self.deferred.header.stamp) <= self.state_ns:
             plan, self.deferred = self.deferred, None
             self.take_plan(plan)
 
