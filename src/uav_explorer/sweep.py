@@ -51,10 +51,6 @@ CONNECT_TIMEOUT = 10
 #: [s] for the running trials to stop after Ctrl-C (each stops its roslaunch) before they are cancelled
 STOP_WAIT = 60.0
 
-#: Settings that make two trials of the same world, strategy and seed comparable.
-SETTINGS = ('duration', 'record', 'brake')
-
-
 class SweepError(ValueError):
     """The sweep was refused before anything ran; the message says why."""
 
@@ -119,6 +115,7 @@ def check_args(a):
 
 
 def settings_of(a):
+    """The settings that make two trials of the same world, strategy and seed comparable (sweep.json)."""
     settings = {'duration': float(a.duration), 'record': bool(a.record)}
     if a.brake:  # only when set, so a sweep made before the option resumes with its settings
         settings['brake'] = True
