@@ -52,8 +52,13 @@ TABLE_METRICS = ('mesh_coverage', 'target_completeness', 'surface_completeness')
 #: The metrics of table.csv, in order.
 CSV_METRICS = TABLE_METRICS + ('cell_coverage', 'surface_accuracy', 'collisions', 'path_length_m',
                                'replans', 'rtf')
-#: The keys a paper claim of each kind needs (config/paper_table2.yaml).
-CLAIM_KEYS = {'beats': ('world', 'a', 'b'), 'best': ('worlds', 'a', 'against')}
+#: The keys a claim of each kind needs (config/paper_table2.yaml, config/view_gain_claims.yaml).
+CLAIM_KEYS = {'beats': ('world', 'a', 'b'), 'best': ('worlds', 'a', 'against'),
+              'gap': ('world', 'than_world', 'a', 'b')}
+#: A claim's measure: ``metric`` from summary.json; at a sim time ``at`` [s] from coverage.csv; or the
+#: time [s] to reach ``time_to`` [%] of it (coverage.csv, right-censored). ``sign`` is +1 when the claim
+#: says a is higher (the default; for ``time_to``, -1: a is sooner), -1 when it says a is lower.
+Measure = namedtuple('Measure', 'metric at time_to sign')
 #: A cell's statistic: n values, their mean and the 95 % CI half-width (both in report units).
 Stat = namedtuple('Stat', 'n mean ci95')
 
@@ -171,14 +176,76 @@ def bootstrap_diff_ci(a, b, seed=0, n=10000, level=0.95):
     Returns:
         tuple: (low, high), nan if a sample is empty.
     """
-    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
-    if a.size == 0 or b.size == 0:
+    return bootstrap_sum_ci(((a, 1), (b, -1)), seed, n, level)
+
+
+def bootstrap_sum_ci(terms, seed=0, n=10000, level=0.95):
+    """Percentile-bootstrap interval of sum(sign * mean(x)) over (x, sign) terms, each resampled on its own.
+
+    ``((a, 1), (b, -1))`` is mean(a) - mean(b); four terms give a difference of differences.
+
+    Returns:
+        tuple: (low, high), nan if a sample is empty.
+    """
+    terms = [(np.asarray(x, dtype=float), sign) for x, sign in terms]
+    if any(x.size == 0 for x, _ in terms):
         return math.nan, math.nan
     rng = np.random.default_rng(seed)
-    diffs = (a[rng.integers(0, a.size, (n, a.size))].mean(axis=1)
-             - b[rng.integers(0, b.size, (n, b.size))].mean(axis=1))
-    lo, hi = np.percentile(diffs, [50 * (1 - level), 50 * (1 + level)])
+    total = 0.0
+    for x, sign in terms:
+        total = total + sign * x[rng.integers(0, x.size, (n, x.size))].mean(axis=1)
+    lo, hi = np.percentile(total, [50 * (1 - level), 50 * (1 + level)])
     return float(lo), float(hi)
+
+
+def welch_gap(a1, b1, a2, b2):
+    """Welch-type t-test that (mean(a1) - mean(b1)) - (mean(a2) - mean(b2)) > 0 (one-sided).
+
+    The four samples are independent; the standard error adds their var/n and the degrees of freedom
+    are Welch-Satterthwaite's. With every sample constant (deterministic runs) the gap is exact: p is
+    0.0 if it is > 0, else 1.0.
+
+    Returns:
+        tuple: (gap, p); p is nan when a sample has fewer than 2 values.
+    """
+    xs = [np.asarray(x, dtype=float) for x in (a1, b1, a2, b2)]
+    if any(x.size == 0 for x in xs):
+        return math.nan, math.nan
+    gap = float(xs[0].mean() - xs[1].mean() - xs[2].mean() + xs[3].mean())
+    if any(x.size < 2 for x in xs):
+        return gap, math.nan
+    v = [x.var(ddof=1) / x.size for x in xs]
+    se = math.sqrt(sum(v))
+    if se == 0:
+        return gap, 0.0 if gap > 0 else 1.0
+    df = se ** 4 / sum(vi ** 2 / (x.size - 1) for vi, x in zip(v, xs))
+    return gap, float(stats.t.sf(gap / se, df))
+
+
+def logrank_sooner(ta, ra, tb, rb):
+    """One-sided log-rank test that a reaches a level sooner than b, with right-censored times.
+
+    Args:
+        ta, tb (array-like): times [s] of each trial of a and b: when it reached the level, or its
+            end when it never did.
+        ra, rb (array-like of bool): whether each trial reached it (False: censored at its end).
+
+    Returns:
+        float: p. When each sample is constant (identical deterministic runs, as :func:`welch`) or
+        the test is undefined (no trial reached the level), the comparison is exact: 0.0 if every
+        trial of a reached it before any trial of b ended or reached it, else 1.0.
+    """
+    ta, tb = np.asarray(ta, dtype=float), np.asarray(tb, dtype=float)
+    ra, rb = np.asarray(ra, dtype=bool), np.asarray(rb, dtype=bool)
+    exact = 0.0 if ra.all() and ta.max() < tb.min() else 1.0
+    if all(np.ptp(t) == 0 and (r.all() or not r.any()) for t, r in ((ta, ra), (tb, rb))):
+        return exact                                      # deterministic runs: as welch does for means
+    x = stats.CensoredData(uncensored=ta[ra], right=ta[~ra])
+    y = stats.CensoredData(uncensored=tb[rb], right=tb[~rb])
+    with warnings.catch_warnings():
+        warnings.simplefilter('ignore', RuntimeWarning)
+        p = float(stats.logrank(x, y, alternative='greater').pvalue)  # 'greater': x's events come sooner
+    return exact if math.isnan(p) else p
 
 
 def _ok(trials, world, strategy):
@@ -250,24 +317,113 @@ def _missing(trials, world, strategy, n):
                                                        ', %d failed' % failed if failed else '')
 
 
-def _compare(trials, world, a, b, metric):
-    """Welch and bootstrap of a vs b in one world; ``missing`` lists cells with < 2 ok trials."""
-    xa, xb = _values(trials, world, a, metric), _values(trials, world, b, metric)
+def _measure(c):
+    """The :data:`Measure` of a claim dict; ValueError naming the claim and key when out of range."""
+    name = c.get('text')
+    at, level, direction = c.get('at'), c.get('time_to'), c.get('direction')
+    if at is not None and level is not None:
+        raise ValueError('claim %r: give at most one of at and time_to' % name)
+    for key, value, low, high in (('at', at, 0.0, math.inf), ('time_to', level, 0.0, 100.0)):
+        if value is not None and not (isinstance(value, (int, float)) and low < value <= high):
+            raise ValueError('claim %r: %s must be a number in (%g, %g], got %r' % (name, key, low, high, value))
+    if direction not in (None, 'higher', 'lower', 'sooner', 'later'):
+        raise ValueError('claim %r: direction must be higher, lower, sooner or later, got %r' % (name, direction))
+    if (direction in ('sooner', 'later')) != (level is not None) and direction is not None:
+        raise ValueError('claim %r: direction %s does not fit a claim %s time_to'
+                         % (name, direction, 'with' if level is not None else 'without'))
+    if level is not None and c.get('kind') == 'gap':
+        raise ValueError('claim %r: a gap claim compares means; time_to has none' % name)
+    sign = -1 if direction in ('lower', 'sooner') or (direction is None and level is not None) else 1
+    return Measure(c.get('metric', 'mesh_coverage'), None if at is None else float(at),
+                   None if level is None else float(level), sign)
+
+
+def _unit(m):
+    return 's' if m.time_to is not None else 'pp' if m.metric in FRACTIONS or m.at is not None else ''
+
+
+def _verb(m):
+    if m.time_to is not None:
+        return 'sooner than' if m.sign < 0 else 'later than'
+    return 'above' if m.sign > 0 else 'below'
+
+
+def _sample(trials, world, strategy, m):
+    """A cell's values for a claim: (values, reached or None) over its ok trials that have them.
+
+    Values are percent for fractions; with ``m.at`` the metric's coverage.csv value at that time
+    (linear between rows; a trial that ends sooner has none); with ``m.time_to`` the time to the level
+    and whether it was reached.
+    """
+    if m.at is None and m.time_to is None:
+        return _values(trials, world, strategy, m.metric), None
+    values, reached = [], []
+    for t in _with_column(_ok(trials, world, strategy), m.metric):
+        c = curves.load_curve(t['dir'], (m.metric,))
+        if c is None:
+            continue
+        if m.time_to is not None:
+            time, ok = curves.time_to(c, m.metric, m.time_to)
+            values.append(time)
+            reached.append(ok)
+        elif c[0][-1] >= m.at:
+            values.append(float(np.interp(m.at, c[0], c[1][m.metric])))
+    return np.array(values, dtype=float), (np.array(reached, dtype=bool) if m.time_to is not None else None)
+
+
+def _lower_median(x):
+    return float(np.sort(x)[(len(x) - 1) // 2])
+
+
+def _compare(trials, world, a, b, m):
+    """a vs b in one world for measure m; ``missing`` lists cells with < 2 usable trials.
+
+    ``diff`` is mean(a) - mean(b) (for ``time_to``: the difference of the lower medians [s]), ``p`` the
+    one-sided test in the claim's direction, ``margin`` the difference in that direction.
+    """
+    (xa, ra), (xb, rb) = _sample(trials, world, a, m), _sample(trials, world, b, m)
     missing = [_missing(trials, world, s, x.size) for s, x in ((a, xa), (b, xb)) if x.size < 2]
     if missing:
         return {'missing': missing}
-    diff, p = welch(xa, xb)
-    return {'missing': [], 'world': world, 'b': b, 'diff': diff, 'ci': bootstrap_diff_ci(xa, xb), 'p': p,
-            'exact': np.ptp(xa) == 0 and np.ptp(xb) == 0}
+    if m.time_to is not None:
+        diff = _lower_median(xa) - _lower_median(xb)
+        p = logrank_sooner(xa, ra, xb, rb) if m.sign < 0 else logrank_sooner(xb, rb, xa, ra)
+        ci = (math.nan, math.nan)
+    else:
+        diff = float(xa.mean() - xb.mean())
+        p = welch(xa, xb)[1] if m.sign > 0 else welch(xb, xa)[1]
+        ci = bootstrap_diff_ci(xa, xb)
+    return {'missing': [], 'world': world, 'b': b, 'diff': diff, 'ci': ci, 'p': p, 'margin': m.sign * diff,
+            'exact': m.time_to is None and np.ptp(xa) == 0 and np.ptp(xb) == 0}
+
+
+def _compare_gap(trials, c, m):
+    """The gap claim: (a - b) in ``world`` against (a - b) in ``than_world``, in the claim's direction."""
+    cells = [(w, s) for w in (c['world'], c['than_world']) for s in (c['a'], c['b'])]
+    xs = [_sample(trials, w, s, m)[0] for w, s in cells]
+    missing = [_missing(trials, w, s, x.size) for (w, s), x in zip(cells, xs) if x.size < 2]
+    if missing:
+        return {'missing': missing}
+    gap, p = welch_gap(*xs)
+    if m.sign < 0:
+        p = welch_gap(xs[2], xs[3], xs[0], xs[1])[1]
+    return {'missing': [], 'world': c['world'], 'b': c['b'], 'diff': gap, 'p': p, 'margin': m.sign * gap,
+            'ci': bootstrap_sum_ci(zip(xs, (1, -1, -1, 1))), 'exact': all(np.ptp(x) == 0 for x in xs)}
 
 
 def claims(trials, paper, alpha=ALPHA):
-    """Tests the paper's claims on the ok trials.
+    """Tests claims (the paper's, or a claims file's) on the ok trials.
 
-    A ``beats`` claim (mean(a) > mean(b) in one world) holds when the one-sided Welch p < alpha. A
-    ``best`` claim (a above every strategy of ``against`` in every world of ``worlds``) holds when
-    every one of those one-sided tests gives p < alpha (an intersection-union test: no multiplicity
-    correction is needed); its ``p`` is the largest p, its difference the smallest margin.
+    A ``beats`` claim (a above b in one world) holds when the one-sided test in the claim's direction
+    gives p < alpha. A ``best`` claim (a above every strategy of ``against`` in every world of
+    ``worlds``) holds when every one of those one-sided tests gives p < alpha (an intersection-union
+    test: no multiplicity correction is needed); its ``p`` is the largest p, its difference the
+    smallest margin. A ``gap`` claim says a's lead over b is larger in ``world`` than in
+    ``than_world`` (a difference of differences). "Above" is the claim's ``direction``: ``higher`` (the
+    default), ``lower``, or for ``time_to`` claims ``sooner`` (the default) or ``later``.
+
+    Means are tested with Welch's t-test (:func:`welch`, :func:`welch_gap`), times to a level with the
+    log-rank test (:func:`logrank_sooner`), which takes trials that never reach it as censored.
 
     Args:
         trials (list of dict): from :func:`load_trials`.
@@ -275,54 +431,68 @@ def claims(trials, paper, alpha=ALPHA):
         alpha (float): significance level.
 
     Returns:
-        list of dict: ``claim`` (text), ``kind``, ``metric``, ``world``, ``a``, ``b``, ``diff_pp``
-        (measured mean(a) - mean(b) [pp]), ``diff_ci_pp`` ((low, high) 95 % bootstrap [pp]),
-        ``paper_diff_pp`` (float or None), ``paper_in_ci`` (bool, or None when there is nothing to
-        compare), ``p``, ``holds`` (bool, or None when not testable: a cell needed has < 2 ok trials)
-        and ``why``.
+        list of dict: ``claim`` (text), ``kind``, ``metric`` (with ``@ T s`` or ``time to L %``),
+        ``world``, ``a``, ``b``, ``unit`` ('pp', 's' or ''), ``diff`` (measured mean(a) - mean(b), or
+        for time_to the difference of lower medians), ``diff_ci`` ((low, high) 95 % bootstrap; nan for
+        time_to), ``paper_diff_pp`` (float or None), ``paper_in_ci`` (bool, or None when there is
+        nothing to compare), ``p``, ``holds`` (bool, or None when not testable: a cell needed has < 2
+        usable trials) and ``why``.
 
     Raises:
-        ValueError: a claim of unknown kind or without the keys of its kind.
+        ValueError: a claim of unknown kind, without the keys of its kind, or with a measure out of range.
     """
     out = []
     for c in (paper or {}).get('claims') or []:
-        kind, metric = c.get('kind', 'beats'), c.get('metric', 'mesh_coverage')
+        kind = c.get('kind', 'beats')
         if kind not in CLAIM_KEYS:
-            raise ValueError('paper claim %r: unknown kind %r (beats or best)' % (c.get('text'), kind))
+            raise ValueError('claim %r: unknown kind %r (%s)' % (c.get('text'), kind, ', '.join(CLAIM_KEYS)))
         lacking = [k for k in CLAIM_KEYS[kind] if k not in c]
         if lacking:
-            raise ValueError('paper claim %r lacks %s' % (c.get('text'), ', '.join(lacking)))
-        if kind == 'beats':
-            worlds, against = [c['world']], [c['b']]
-        else:
+            raise ValueError('claim %r lacks %s' % (c.get('text'), ', '.join(lacking)))
+        m = _measure(c)
+        if kind == 'best':
             worlds, against = list(c['worlds']), [s for s in c['against'] if s != c['a']]
+            tests = [_compare(trials, w, c['a'], b, m) for w in worlds for b in against]
+        elif kind == 'gap':
+            worlds, against = ['%s vs %s' % (c['world'], c['than_world'])], [c['b']]
+            tests = [_compare_gap(trials, c, m)]
+        else:
+            worlds, against = [c['world']], [c['b']]
+            tests = [_compare(trials, c['world'], c['a'], c['b'], m)]
         paper_diff = c.get('difference_pp')
-        r = {'claim': c.get('text', ''), 'kind': kind, 'metric': metric, 'world': ', '.join(worlds),
-             'a': c['a'], 'b': ', '.join(against), 'diff_pp': math.nan, 'diff_ci_pp': (math.nan, math.nan),
+        label = m.metric + (' @ %g s' % m.at if m.at is not None else
+                            ', time to %g %%' % m.time_to if m.time_to is not None else '')
+        r = {'claim': c.get('text', ''), 'kind': kind, 'metric': label, 'world': ', '.join(worlds),
+             'a': c['a'], 'b': ', '.join(against), 'unit': _unit(m), 'diff': math.nan, 'diff_ci': (math.nan, math.nan),
              'paper_diff_pp': None if paper_diff is None else float(paper_diff), 'paper_in_ci': None,
              'p': math.nan, 'holds': None, 'why': ''}
-        tests = [_compare(trials, w, c['a'], b, metric) for w in worlds for b in against]
-        missing = [m for t in tests for m in t['missing']]
+        missing = [x for t in tests for x in t['missing']]
         if missing:
             r['why'] = 'not testable: ' + '; '.join(dict.fromkeys(missing))
             out.append(r)
             continue
         worst = max(tests, key=lambda t: t['p'])
-        closest = min(tests, key=lambda t: t['diff'])
+        closest = min(tests, key=lambda t: t['margin'])
         failing = [t for t in tests if not t['p'] < alpha]
-        r.update(diff_pp=closest['diff'], diff_ci_pp=closest['ci'], p=worst['p'], holds=not failing)
-        if r['paper_diff_pp'] is not None:
+        r.update(diff=closest['diff'], diff_ci=closest['ci'], p=worst['p'], holds=not failing)
+        if r['paper_diff_pp'] is not None and not math.isnan(closest['ci'][0]):
             lo, hi = closest['ci']
             r['paper_in_ci'] = bool(lo <= r['paper_diff_pp'] <= hi)
         where = (lambda t: '%s in %s' % (t['b'], t['world'])) if kind == 'best' else (lambda t: t['b'])
+        what = ('the lead of %s over %s in %s, than in %s' % (c['a'], c['b'], c['world'], c['than_world'])
+                if kind == 'gap' else None)
+        unit = ' ' + r['unit'] if r['unit'] else ''
         if not failing:
             r['why'] = 'p = %.3g < %g' % (worst['p'], alpha)
             if kind == 'best':
-                r['why'] += ' against all %d; closest: %s (%+.1f pp)' % (len(tests), where(closest),
-                                                                       closest['diff'])
+                r['why'] += ' against all %d; closest: %s (%+.1f%s)' % (len(tests), where(closest),
+                                                                      closest['diff'], unit)
+        elif kind == 'gap':
+            r['why'] = 'p = %.3g >= %g: %s not significantly %s (%+.1f%s)' % (
+                worst['p'], alpha, what, 'larger' if m.sign > 0 else 'smaller', closest['diff'], unit)
         else:
-            r['why'] = '; '.join('p = %.3g >= %g: %s not significantly above %s (%+.1f pp)'
-                                 % (t['p'], alpha, c['a'], where(t), t['diff']) for t in failing)
+            r['why'] = '; '.join('p = %.3g >= %g: %s not significantly %s %s (%+.1f%s)'
+                                 % (t['p'], alpha, c['a'], _verb(m), where(t), t['diff'], unit) for t in failing)
         if any(t['exact'] for t in tests):
             r['why'] += ' (constant samples, deterministic runs: exact comparison of the means)'
         out.append(r)
@@ -348,7 +518,7 @@ def _seed_text(seeds):
     return ', '.join(str(s) for s in seeds)
 
 
-def markdown(out_dir, trials, rows, claim_rows):
+def markdown(out_dir, trials, rows, claim_rows, others=()):
     """table.md text: per-metric tables, collisions and RTF, the claims, seeds and durations."""
     worlds = list(dict.fromkeys(r['world'] for r in rows))
     strategies = list(dict.fromkeys(r['strategy'] for r in rows))
@@ -358,7 +528,10 @@ def markdown(out_dir, trials, rows, claim_rows):
     seeds = sorted({t['seed'] for t in trials}, key=lambda s: (not isinstance(s, int), str(s).zfill(12)))
     durations = sorted({t.get('duration') for t in trials}, key=lambda d: (d is None, d or 0))
     dur_text = ', '.join('unknown' if d is None else '%g s' % d for d in durations)
-    lines = ['# Sweep report: %s' % os.path.basename(os.path.abspath(out_dir)), '',
+    title = os.path.basename(os.path.abspath(out_dir))
+    if others:
+        title += ', with the trials of %s' % ', '.join(os.path.basename(os.path.abspath(o)) for o in others)
+    lines = ['# Sweep report: %s' % title, '',
              '%d trials (%d ok, %d failed%s); worlds: %s; strategies: %s.'
              % (len(trials), n_ok, len(trials) - n_ok - n_stopped,
                 ', %d interrupted: not finished, they run when the sweep is resumed' % n_stopped if n_stopped else '',
@@ -380,22 +553,26 @@ def markdown(out_dir, trials, rows, claim_rows):
     lines += ['| %s | %s | %d | %d | %s | %s | %s |'
               % (r['world'], r['strategy'], r['n_ok'], r['n_failed'], _num(r['collisions_sum'], '%d'),
                  _num(r['collisions_max'], '%d'), _num(r['rtf'].mean, '%.2f')) for r in rows]
-    lines += ['', '## The paper\'s claims', '',
-              'Δ = mean(a) − mean(b) in percentage points (pp), with a 95 %% percentile-bootstrap CI; a claim '
-              'holds when the one-sided Welch t-test in the paper\'s direction gives p < %g.' % ALPHA, '',
-              '| claim | world | a | b | measured Δ [pp] (95 % CI) | paper Δ [pp] | paper Δ in CI | p | verdict '
+    lines += ['', '## The claims', '',
+              'Δ = mean(a) − mean(b) in percentage points (pp), with a 95 %% percentile-bootstrap CI (for a '
+              '"time to" claim: the difference of the lower medians in s; for a gap claim: the difference of '
+              'the two worlds\' Δ); a claim holds when the one-sided test in its direction gives p < %g '
+              '(Welch\'s t-test on means, the log-rank test on times to a level).' % ALPHA, '',
+              '| claim | metric | world | a | b | measured Δ (95 % CI) | paper Δ [pp] | paper Δ in CI | p | verdict '
               '| why |',
-              '|---|---|---|---|---|---|---|---|---|---|']
+              '|---|---|---|---|---|---|---|---|---|---|---|']
     verdicts = {True: 'holds', False: 'does not hold', None: 'not testable'}
     for c in claim_rows:
-        lo, hi = c['diff_ci_pp']
-        measured = 'n/a' if math.isnan(c['diff_pp']) else '%+.1f [%+.1f, %+.1f]' % (c['diff_pp'], lo, hi)
+        lo, hi = c['diff_ci']
+        unit = ' ' + c['unit'] if c['unit'] else ''
+        measured = ('n/a' if math.isnan(c['diff']) else '%+.1f%s' % (c['diff'], unit)
+                    + ('' if math.isnan(lo) else ' [%+.1f, %+.1f]' % (lo, hi)))
         in_ci = {True: 'yes', False: 'no', None: 'n/a'}[c['paper_in_ci']]
-        lines.append('| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |' % (
-            c['claim'], c['world'], c['a'], c['b'], measured, _num(c['paper_diff_pp'], '%g'), in_ci,
+        lines.append('| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |' % (
+            c['claim'], c['metric'], c['world'], c['a'], c['b'], measured, _num(c['paper_diff_pp'], '%g'), in_ci,
             _num(c['p'], '%.3g'), verdicts[c['holds']], c['why']))
     if not claim_rows:
-        lines.append('| (no claims in the paper file) | | | | | | | | | |')
+        lines.append('| (no claims in the paper file) | | | | | | | | | | |')
     return '\n'.join(lines) + '\n'
 
 
@@ -517,12 +694,33 @@ def time_to_markdown(trials, metric=TIME_TO[0], level=TIME_TO[1], paper=None):
     return lines
 
 
-def write_report(out_dir, paper_path=None):
+def load_sweeps(out_dir, others=()):
+    """The trials of a sweep directory and of other sweeps read beside it (``--with``).
+
+    Raises:
+        ValueError: as :func:`load_trials`, or one world/strategy/seed in two of the directories.
+    """
+    trials, seen = [], {}
+    for folder in (out_dir,) + tuple(others):
+        for t in load_trials(folder):
+            key = (t['world'], t['strategy'], str(t['seed']))
+            if key in seen:
+                raise ValueError('%s/%s/%s is in both %s and %s' % (key + (seen[key], folder)))
+            seen[key] = folder
+            trials.append(t)
+    return trials
+
+
+def write_report(out_dir, paper_path=None, claim_paths=(), others=()):
     """Writes table.md, table.csv and the figures of a sweep directory, each atomically.
 
     Args:
         out_dir (str): the sweep directory.
         paper_path (str or None): the paper file; None for config/paper_table2.yaml.
+        claim_paths (iterable of str): more claims files (the paper file's format; their ``table2`` is
+            not read), tested after the paper's claims, e.g. config/view_gain_claims.yaml.
+        others (iterable of str): other sweep directories whose trials enter the tables and claims
+            beside out_dir's (read only; the report is written into out_dir).
 
     Returns:
         list of str: the paths written.
@@ -531,13 +729,14 @@ def write_report(out_dir, paper_path=None):
         ValueError: no trials under out_dir, a malformed summary.json or paper file.
         OSError: a file cannot be read or written.
     """
-    trials = load_trials(out_dir)
+    trials = load_sweeps(out_dir, tuple(others))
     if not trials:
         raise ValueError(no_trials(out_dir))
     paper = load_paper(paper_path)
+    paper = dict(paper, claims=list(paper['claims']) + [c for path in claim_paths for c in load_paper(path)['claims']])
     rows = table(trials, paper)
     paths = []
-    md = (markdown(out_dir, trials, rows, claims(trials, paper))
+    md = (markdown(out_dir, trials, rows, claims(trials, paper), others)
           + '\n'.join(over_time_markdown(trials, metrics=OVER_TIME_METRICS, paper=paper)
                       + time_to_markdown(trials, paper=paper)) + '\n')
     for name, text in (('table.md', md),
@@ -557,12 +756,19 @@ def main(argv=None):
     parser.add_argument('dir', metavar='DIR', help='the sweep: DIR/<world>/<strategy>/<seed>/summary.json')
     parser.add_argument('--paper', metavar='FILE', help="paper cells and claims (default: the package's config/%s)"
                         % PAPER_FILE)
+    parser.add_argument('--claims', metavar='FILE', action='append', default=[],
+                        help='more claims to test, in the paper file\'s format (repeatable; e.g. the package\'s '
+                        'config/view_gain_claims.yaml)')
+    parser.add_argument('--with', dest='others', metavar='DIR', action='append', default=[],
+                        help='another sweep whose trials enter the tables and claims beside DIR\'s, read only '
+                        '(repeatable; e.g. docs/reproduction for the paper\'s rooms)')
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.WARNING, format='%(levelname)s %(name)s: %(message)s')
-    if not os.path.isdir(args.dir):
-        raise SystemExit('report: %s is not a directory' % args.dir)
+    for folder in [args.dir] + args.others:
+        if not os.path.isdir(folder):
+            raise SystemExit('report: %s is not a directory' % folder)
     try:
-        paths = write_report(args.dir, args.paper)
+        paths = write_report(args.dir, args.paper, args.claims, args.others)
     except (OSError, ValueError) as e:
         raise SystemExit('report: %s' % e) from None
     for path in paths:

@@ -92,14 +92,14 @@ def test_claims_hold_when_the_data_say_so(tmp_path):
     assert len(result) == 3
     first = by_text(result, 'frontier_random beats')
     assert first['holds'] is True and first['p'] < 0.05
-    assert first['diff_pp'] == pytest.approx(11.0) and first['paper_diff_pp'] == 11.13
+    assert first['diff'] == pytest.approx(11.0) and first['paper_diff_pp'] == 11.13
     assert first['paper_in_ci'] is True
     second = by_text(result, 'frontier beats')
     assert second['holds'] is False and second['p'] == pytest.approx(0.5)
     assert second['paper_in_ci'] is False                    # measured 0 pp, paper 3.77 pp
     best = by_text(result, 'predefined')
     assert best['holds'] is True and best['p'] < 0.05
-    assert best['diff_pp'] == pytest.approx(3.0)             # the smallest margin of the six
+    assert best['diff'] == pytest.approx(3.0)             # the smallest margin of the six
     assert 'closest: frontier_random in single_target' in best['why']
     assert best['paper_in_ci'] is None
 
@@ -289,3 +289,165 @@ def test_sweeps_without_recall_columns_get_no_time_to_section(tmp_path):
     paths = report.write_report(str(tmp_path))
     md = open(os.path.join(str(tmp_path), 'table.md')).read()
     assert 'Time to' not in md and 'target_recall_10cm' not in md and paths
+
+
+# -- claims on curves, times to a level, directions and gaps (config/view_gain_claims.yaml) ------------
+
+def test_welch_gap_hand_values():
+    # gap = (3 - 0) - (1 - 0) = 2; se = sqrt(2/2) = 1 (only a1 varies); df = 1: Cauchy, sf(2) = 1/2 - atan(2)/pi
+    gap, p = report.welch_gap([2, 4], [0, 0], [1, 1], [0, 0])
+    assert gap == pytest.approx(2.0) and p == pytest.approx(0.5 - math.atan(2) / math.pi)
+    assert report.welch_gap([1, 1], [0, 0], [0.5, 0.5], [0, 0]) == (0.5, 0.0)      # constant: exact
+    assert report.welch_gap([1, 1], [0, 0], [1, 1], [0, 0]) == (0.0, 1.0)
+    lo, hi = report.bootstrap_sum_ci(zip(([2, 4], [0, 0], [1, 1], [0, 0]), (1, -1, -1, 1)))
+    assert 1.0 <= lo <= 2.0 <= hi <= 3.0
+
+
+def test_logrank_sooner_takes_never_reached_as_censored():
+    sooner = ([5, 10, 15], [True] * 3)
+    later = ([40, 60, 60], [True, False, False])          # two never got there in their 60 s
+    assert report.logrank_sooner(*sooner, *later) < 0.05
+    assert report.logrank_sooner(*later, *sooner) > 0.95
+    # undefined log-rank (deterministic, identical; nobody reaching): the exact comparison
+    assert report.logrank_sooner([5, 5], [True, True], [9, 9], [True, True]) == 0.0
+    assert report.logrank_sooner([5, 5], [True, True], [5, 5], [True, True]) == 1.0
+    assert report.logrank_sooner([60, 60], [False, False], [60, 60], [False, False]) == 1.0
+
+
+def recall_claim(**kw):
+    claim = {'text': 'view_gain first', 'kind': 'best', 'metric': 'target_recall_10cm', 'worlds': ['office'],
+             'a': 'view_gain', 'against': ['frontier', 'random_walk']}
+    claim.update(kw)
+    return {'claims': [claim]}
+
+
+def recall_sweep(tmp_path):
+    """office: view_gain reaches 90 % at 5-10 s, frontier at 15-20 s, random_walk never (rows every 5 s to 20 s)."""
+    for seed, r in enumerate(([0.5, 0.92, 0.95, 0.97, 0.99], [0.5, 0.85, 0.91, 0.97, 0.99], [0.5, 0.93, 0.96, 0.98, 0.99])):
+        add_recall_trial(tmp_path, 'office', 'view_gain', seed, r)
+    for seed, r in enumerate(([0.3, 0.6, 0.8, 0.9, 0.95], [0.3, 0.6, 0.8, 0.85, 0.92], [0.3, 0.5, 0.85, 0.91, 0.95])):
+        add_recall_trial(tmp_path, 'office', 'frontier', seed, r)
+    for seed, r in enumerate(([0.2, 0.3, 0.4, 0.5, 0.6], [0.2, 0.35, 0.4, 0.55, 0.6], [0.25, 0.3, 0.45, 0.5, 0.65])):
+        add_recall_trial(tmp_path, 'office', 'random_walk', seed, r)
+    return report.load_trials(str(tmp_path))
+
+
+def test_a_time_to_claim_is_a_log_rank_test_of_who_gets_there_first(tmp_path):
+    trials = recall_sweep(tmp_path)
+    (c,) = report.claims(trials, recall_claim(time_to=90))
+    assert c['holds'] is True and c['p'] < 0.05 and c['unit'] == 's'
+    assert c['metric'] == 'target_recall_10cm, time to 90 %'
+    assert c['diff'] == pytest.approx(5.0 - 15.0)            # lower medians: 5 s against frontier's 15 s
+    assert 'closest: frontier in office (-10.0 s)' in c['why']
+    (c,) = report.claims(trials, recall_claim(time_to=90, a='random_walk', against=['view_gain']))
+    assert c['holds'] is False and 'random_walk not significantly sooner than view_gain in office' in c['why']
+
+
+def test_an_at_claim_compares_the_curves_at_that_time(tmp_path):
+    trials = recall_sweep(tmp_path)
+    (c,) = report.claims(trials, recall_claim(at=7.5))
+    # view_gain at 7.5 s: mean of (0.935, 0.88, 0.945) = 92.0 %; frontier: (0.7, 0.7, 0.675) = 69.17 %
+    assert c['holds'] is True and c['unit'] == 'pp' and c['metric'] == 'target_recall_10cm @ 7.5 s'
+    assert c['diff'] == pytest.approx(92.0 - 69.1667, abs=1e-3)
+    (c,) = report.claims(trials, recall_claim(at=25))          # the trials end at 20 s
+    assert c['holds'] is None and 'office/view_gain has 0 ok trials' in c['why']
+
+
+def test_a_lower_claim_holds_for_the_strategy_that_falls_behind(tmp_path):
+    trials = recall_sweep(tmp_path)
+    (c,) = report.claims(trials, recall_claim(at=10, direction='lower', a='random_walk',
+                                              against=['view_gain', 'frontier']))
+    assert c['holds'] is True and c['diff'] < 0
+    (c,) = report.claims(trials, recall_claim(at=10, direction='lower'))
+    assert c['holds'] is False and 'view_gain not significantly below frontier in office' in c['why']
+
+
+def test_a_gap_claim_tests_a_difference_of_differences(tmp_path):
+    open_, cluttered = {'frontier_random': [0.90, 0.92, 0.94], 'frontier': [0.70, 0.71, 0.72]}, \
+        {'frontier_random': [0.80, 0.81, 0.79], 'frontier': [0.78, 0.79, 0.80]}
+    for world, cells in (('single_target', open_), ('pillar_hall', cluttered)):
+        for strategy, values in cells.items():
+            for seed, v in enumerate(values):
+                add_trial(tmp_path, world, strategy, seed, mesh_coverage=v)
+    trials = report.load_trials(str(tmp_path))
+    claim = {'text': 'randomness helps more in the open', 'kind': 'gap', 'metric': 'mesh_coverage',
+             'world': 'single_target', 'than_world': 'pillar_hall', 'a': 'frontier_random', 'b': 'frontier'}
+    (c,) = report.claims(trials, {'claims': [claim]})
+    assert c['holds'] is True and c['diff'] == pytest.approx(21.0 - 1.0)
+    assert c['world'] == 'single_target vs pillar_hall'
+    (c,) = report.claims(trials, {'claims': [dict(claim, world='pillar_hall', than_world='single_target')]})
+    assert c['holds'] is False and 'not significantly larger' in c['why']
+
+
+@pytest.mark.parametrize('keys, message', [
+    ({'at': -5}, "'bad': at must be a number in (0, inf], got -5"),
+    ({'time_to': 120}, "'bad': time_to must be a number in (0, 100], got 120"),
+    ({'at': 60, 'time_to': 90}, "'bad': give at most one of at and time_to"),
+    ({'direction': 'up'}, "'bad': direction must be higher, lower, sooner or later, got 'up'"),
+    ({'direction': 'sooner'}, "'bad': direction sooner does not fit a claim without time_to"),
+    ({'kind': 'gap', 'world': 'a', 'than_world': 'b', 'b': 'frontier', 'time_to': 90}, "a gap claim compares means"),
+    ({'kind': 'worst'}, "'bad': unknown kind 'worst' (beats, best, gap)"),
+])
+def test_a_malformed_claim_is_refused_naming_it_and_the_key(tmp_path, keys, message):
+    claim = dict(recall_claim(text='bad')['claims'][0], **keys)
+    with pytest.raises(ValueError) as e:
+        report.claims(recall_sweep(tmp_path), {'claims': [claim]})
+    assert message in str(e.value)
+
+
+def add_curve_trial(root, world, strategy, seed, rows, **summary):
+    """A trial with a coverage.csv of the given columns ({name: [value every 5 s]}) and summary metrics."""
+    folder = add_trial(root, world, strategy, seed, curve=False, **summary)
+    names = sorted(rows)
+    lines = ['t,' + ','.join(names)]
+    lines += ['%g,%s' % (5.0 * i, ','.join('%g' % rows[n][i] for n in names)) for i in range(len(rows[names[0]]))]
+    (folder / 'coverage.csv').write_text('\n'.join(lines) + '\n')
+
+
+def test_the_shipped_view_gain_claims_hold_on_a_sweep_that_bears_them_out(tmp_path):
+    """New worlds where view_gain gets everything first and predefined least; no paper room."""
+    paper = report.load_paper(report.resources.config('view_gain_claims.yaml'))
+    ramp = {'view_gain': 0.012, 'frontier': 0.005, 'frontier_random': 0.0045, 'random_walk': 0.004,
+            'predefined': 0.003}                                      # recall per second
+    for world in ('office', 'warehouse', 'pillar_hall'):
+        for strategy, rate in ramp.items():
+            for seed in range(3):
+                r = [min(1.0, rate * (1 + 0.05 * seed) * 5 * i) for i in range(31)]   # 0 to 150 s
+                add_curve_trial(tmp_path, world, strategy, seed,
+                                {'target_recall_10cm': r, 'target_fscore_5cm': [0.9 * x for x in r]},
+                                mesh_coverage=0.5 if strategy == 'predefined' else 0.9 + 0.01 * seed)
+    result = {c['claim']: c for c in report.claims(report.load_trials(str(tmp_path)), paper)}
+    assert len(result) == 9
+    for text, c in result.items():
+        if 'paper rooms' in text or 'open room' in text:
+            assert c['holds'] is None and 'single_target/' in c['why'], text
+        else:
+            assert c['holds'] is True, (text, c['why'])
+
+
+def test_the_report_tests_the_claims_files_given_after_the_paper(tmp_path):
+    recall_sweep(tmp_path)
+    claims_file = tmp_path / 'mine.yaml'
+    claims_file.write_text('claims:\n  - {text: "view_gain first to 90", kind: best, metric: target_recall_10cm, '
+                           'time_to: 90, worlds: [office], a: view_gain, against: [frontier, random_walk]}\n')
+    report.main([str(tmp_path), '--claims', str(claims_file)])
+    md = (tmp_path / 'table.md').read_text()
+    line = next(x for x in md.splitlines() if x.startswith('| view_gain first to 90 |'))
+    assert '| target_recall_10cm, time to 90 % | office | view_gain | frontier, random_walk | -10.0 s |' in line
+    assert '| holds |' in line
+    assert 'frontier_random beats random_walk' in md           # the paper's claims are still there
+
+
+def test_the_report_reads_other_sweeps_beside_its_own_and_refuses_a_trial_in_both(tmp_path):
+    mine, theirs = tmp_path / 'new_worlds', tmp_path / 'reproduction'
+    sweep(mine, {('office', 'frontier'): [0.8, 0.82]})
+    sweep(theirs, {('single_target', 'frontier'): [0.9, 0.92]})
+    report.main([str(mine), '--with', str(theirs)])
+    md = (mine / 'table.md').read_text()
+    assert md.startswith('# Sweep report: new_worlds, with the trials of reproduction')
+    assert '| frontier | 91.0 ± ' in md and '81.0 ± ' in md            # both worlds in one table
+    assert not (theirs / 'table.md').exists()
+    sweep(theirs, {('office', 'frontier'): [0.7]})
+    with pytest.raises(SystemExit) as e:
+        report.main([str(mine), '--with', str(theirs)])
+    assert 'office/frontier/0 is in both %s and %s' % (mine, theirs) in str(e.value)
