@@ -27,8 +27,12 @@ frontier_random:
   mode: gaussian             # gaussian (the paper's text) or seed_code
   p_random: 0.3              # seed_code mode: probability of a random-walk step
 view_gain:                   # the information-gain view planner (uav_explorer.view_gain); fallback: frontier fits
-  heights: [1.0, 2.0]        # [m] above the floor: a 2-D scan plane sees a band, so two layers (a duck is
-                             # 1.54 m: the low plane cuts its body, the high one looks over it)
+  # heights: unset            # [m] above the floor; unset: every metre from 1 m to 1 m under the top
+                             # (office 1, 2; pillar_hall 1-3; warehouse and the paper rooms 1-4). A 2-D
+                             # scan plane sees a band, so height is a decision: a 1.54 m duck on the
+                             # floor needs the 1 m plane, the warehouse's duck on a 3 m shelf the 3-4 m
+                             # ones. The candidates are drawn among all layers, so more layers cost
+                             # no decision time.
   yaws: 8                    # 45 deg apart: the 90 deg blind sector means the heading matters
   candidates: 40             # drawn per decision among the reachable Regions (cost grows linearly)
   max_cost: 12.0             # [m] of path: beyond, exp(-lam * cost) < 5 % anyway
@@ -38,3 +42,5 @@ view_gain:                   # the information-gain view planner (uav_explorer.v
   rays: 180                  # 2 deg bins round the circle; the Hokuyo's 0.25 deg are wasted on gain
   gain_range: 8.0            # [m]: the rooms are 10-25 m; far Cells are seen at a grazing density
   min_gain: 5.0              # Cells; below, nothing worth a flight: the fallback takes over
+  fallback: frontier         # in place of ~fallback when view_gain has no goal: nothing within max_cost
+                             # is news, so fly to the frontier (the edge of the known), not at random

@@ -110,13 +110,15 @@ class ViewGain:
         rays (int): rays round the full circle (the gain's angular resolution).
         gain_range (float): [m] how far a ray counts (the LIDAR reaches 30 m; nearer views see better).
         min_gain (float): below this, no goal.
+        fallback (str): the strategy nbv_planner falls back to when this one has no goal (in place of
+            its ``~fallback``): ``frontier``, which flies to the map's edge when nothing near is news.
         floor (float): [m] z of the world's floor (its bounds' min).
     """
 
     needs_cells = True
     PARAMS = [
         Param('heights', list, '[m] candidate heights above the floor (a 2-D scan plane sees a band: height '
-              'is a decision)', _heights),
+              'is a decision; unset: every metre from 1 m to 1 m under the top)', _heights, optional=True),
         Param('yaws', int, 'headings per candidate position, evenly spaced', at_least(1)),
         Param('candidates', int, 'candidate positions drawn per decision', at_least(1)),
         Param('max_cost', float, '[m] farthest path cost of a candidate', positive),
@@ -127,11 +129,21 @@ class ViewGain:
         Param('rays', int, 'rays round the full circle for the gain', at_least(8)),
         Param('gain_range', float, '[m] how far a ray counts', positive),
         Param('min_gain', float, 'a best gain below this means no goal (the fallback takes over)', non_negative),
+        Param('fallback', str, "the strategy when view_gain has no goal; overrides ~fallback ('': hover)"),
     ]
+
+    @staticmethod
+    def world_heights(floor, top):
+        """[m] the default candidate heights above the floor: every metre from 1 m to 1 m under the top
+        (a 3 m office: 1, 2; a 5 m warehouse, whose top shelf holds a duck at 3 m: 1, 2, 3, 4)."""
+        return [float(h) for h in np.arange(1.0, max(top - floor - 1.0, 1.0) + 1e-9, 1.0)]
 
     @classmethod
     def from_params(cls, params, rng, world):
         floor, top = float(world.bounds_min[2]), float(world.bounds_max[2])
+        params = dict(params)
+        if params.get('heights') is None:
+            params['heights'] = cls.world_heights(floor, top)
         for h in params['heights']:
             if not 0.0 < h < top - floor:
                 raise ValueError('~view_gain/heights: %g m is outside the world %s (0 .. %g m above its floor)'
@@ -139,8 +151,9 @@ class ViewGain:
         return cls(rng, floor=floor, **params)
 
     def __init__(self, rng, heights=(1.0, 2.0), yaws=8, candidates=40, max_cost=12.0, lam=0.25, yaw_cost=0.5,
-                 surface_weight=4.0, rays=180, gain_range=8.0, min_gain=5.0, floor=0.0):
+                 surface_weight=4.0, rays=180, gain_range=8.0, min_gain=5.0, fallback='frontier', floor=0.0):
         self.rng = rng
+        self.fallback_name = str(fallback)  # nbv_planner builds it in place of ~fallback
         self.heights = [float(h) for h in heights]
         self.yaws = int(yaws)
         self.candidates = int(candidates)

@@ -15,6 +15,7 @@ SPECS = {s.node: s for s in params_table.specs()}
 def test_every_node_config_is_a_spec():
     yamls = {os.path.basename(p)[:-len('.yaml')] for p in glob.glob(resources.config('*.yaml'))}
     yamls.discard('paper_table2')  # the report's claims, not a node's parameters
+    yamls.discard('view_gain_claims')  # the same, of the view_gain study
     yamls.discard('controller_brake')  # an overlay of controller.yaml (brake:=true)
     yamls.discard('dask')  # Dask's own settings for the sweep's cluster (Dask reads it, not a node)
     assert yamls == set(SPECS), 'config/*.yaml without a node, or a node without a YAML'

@@ -149,4 +149,19 @@ def test_bad_parameters_are_refused_naming_the_key(single):
         registry.from_config('view_gain', rng, single, yaws=0)
     with pytest.raises(ValueError, match='~view_gain/heights: 6 m is outside the world single_target'):
         registry.from_config('view_gain', rng, single, heights=[1.0, 6.0])
-    assert registry.from_config('view_gain', rng, single).heights == [1.0, 2.0]
+    assert registry.from_config('view_gain', rng, single, heights=[1.0, 2.5]).heights == [1.0, 2.5]
+
+
+def test_unset_heights_are_every_metre_under_the_top(single):
+    # the default: from 1 m to 1 m under the top, so a duck on the warehouse's 3 m shelf has its layers
+    assert registry.from_config('view_gain', np.random.default_rng(0), single).heights == [1.0, 2.0, 3.0, 4.0]
+    for (floor, top), heights in (((0, 3), [1.0, 2.0]), ((0, 4), [1.0, 2.0, 3.0]), ((1, 6), [1.0, 2.0, 3.0, 4.0]),
+                                  ((0, 1.5), [1.0])):
+        assert ViewGain.world_heights(floor, top) == heights
+
+
+def test_its_fallback_is_named_in_its_own_block(single):
+    # nbv_planner builds this one in place of ~fallback when view_gain has no goal
+    assert registry.from_config('view_gain', np.random.default_rng(0), single).fallback_name == 'frontier'
+    assert registry.from_config('view_gain', np.random.default_rng(0), single,
+                                fallback='random_walk').fallback_name == 'random_walk'

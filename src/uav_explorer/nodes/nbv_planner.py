@@ -77,7 +77,10 @@ class NbvPlanner:
         self.name = P['strategy']
         self.rng = np.random.default_rng(P['seed'])
         strategy = self.make('strategy', P['strategy'], P)
-        fallback = self.make('fallback', P['fallback'], P) if P['fallback'] and P['fallback'] != P['strategy'] else None
+        # a strategy may name its own fallback in its block (view_gain: frontier); it takes ~fallback's place
+        own = getattr(strategy, 'fallback_name', None)
+        key, spec = ('fallback', P['fallback']) if own is None else ('%s/fallback' % P['strategy'], own)
+        fallback = self.make(key, spec, P) if spec and spec != P['strategy'] else None
         self.base_frame = P['base_frame']
         self.frame_id = P['frame_id']
         self.tf_timeout = P['tf_timeout']
