@@ -695,7 +695,8 @@ def time_to_markdown(trials, metric=TIME_TO[0], level=TIME_TO[1], paper=None):
 
 
 def load_sweeps(out_dir, others=()):
-    """The trials of a sweep directory and of other sweeps read beside it (``--with``).
+    """The trials of a sweep directory and of other sweeps read beside it (``--with``), each with
+    ``'sweep'``: the directory it came from.
 
     Raises:
         ValueError: as :func:`load_trials`, or one world/strategy/seed in two of the directories.
@@ -707,6 +708,7 @@ def load_sweeps(out_dir, others=()):
             if key in seen:
                 raise ValueError('%s/%s/%s is in both %s and %s' % (key + (seen[key], folder)))
             seen[key] = folder
+            t['sweep'] = folder
             trials.append(t)
     return trials
 
@@ -720,7 +722,8 @@ def write_report(out_dir, paper_path=None, claim_paths=(), others=()):
         claim_paths (iterable of str): more claims files (the paper file's format; their ``table2`` is
             not read), tested after the paper's claims, e.g. config/view_gain_claims.yaml.
         others (iterable of str): other sweep directories whose trials enter the tables and claims
-            beside out_dir's (read only; the report is written into out_dir).
+            beside out_dir's (read only; the report is written into out_dir, with figures of the
+            worlds out_dir has).
 
     Returns:
         list of str: the paths written.
@@ -744,7 +747,8 @@ def write_report(out_dir, paper_path=None, claim_paths=(), others=()):
         paths.append(os.path.join(out_dir, name))
         write_atomic(paths[-1], text)
     worlds, strategies = _layout(trials, paper)
-    for world in worlds:
+    own = {t['world'] for t in trials if t['sweep'] == out_dir}
+    for world in (w for w in worlds if w in own):  # another sweep's worlds have their figures there
         paths += curves.plot_world({s: _curves(trials, world, s) for s in strategies}, world, out_dir, strategies)
     return paths
 

@@ -447,6 +447,7 @@ def test_the_report_reads_other_sweeps_beside_its_own_and_refuses_a_trial_in_bot
     assert md.startswith('# Sweep report: new_worlds, with the trials of reproduction')
     assert '| frontier | 91.0 ± ' in md and '81.0 ± ' in md            # both worlds in one table
     assert not (theirs / 'table.md').exists()
+    assert (mine / 'curves_office.png').exists() and not (mine / 'curves_single_target.png').exists()
     sweep(theirs, {('office', 'frontier'): [0.7]})
     with pytest.raises(SystemExit) as e:
         report.main([str(mine), '--with', str(theirs)])
