@@ -33,6 +33,15 @@ claims:
     worlds: [single_target, multiple_targets]
     a: view_gain
     against: [predefined, random_walk, frontier, frontier_random]
+  # The same on the metric the paper rooms' records have (every 5 s since the reproduction), so view_gain's
+  # trials there can be put beside the 80 records without running the paper strategies again.
+  - text: "view_gain reaches 90 % target completeness sooner than every paper strategy (paper rooms)"
+    kind: best
+    metric: target_completeness
+    time_to: 90
+    worlds: [single_target, multiple_targets]
+    a: view_gain
+    against: [predefined, random_walk, frontier, frontier_random]
   - text: "view_gain has the highest target F-score@0.05 at 120 s (new worlds)"
     kind: best
     metric: target_fscore_5cm
