@@ -2,7 +2,22 @@
 
 Quaternions are (x, y, z, w) as in geometry_msgs and pybullet.
 """
+import math
+
 import numpy as np
+
+
+def step_length(a, b):
+    """|b - a| [m] of two 3-vectors, in plain IEEE double arithmetic: sqrt(dx² + dy² + dz²), summed
+    left to right.
+
+    numpy's ``norm`` of a 3-vector is a BLAS dot product, and which kernel OpenBLAS runs depends on the
+    CPU (AVX-512 kernels differ from AVX2 ones by an ulp in about 1 case in 10), so a trial's path
+    length summed from 57 000 of them could end in another last digit on another CPU. Python floats
+    have one rounding per operation on every machine. On an AVX2 machine it equals numpy's value.
+    """
+    dx, dy, dz = float(b[0]) - float(a[0]), float(b[1]) - float(a[1]), float(b[2]) - float(a[2])
+    return math.sqrt(dx * dx + dy * dy + dz * dz)
 
 
 def rpy_to_matrix(rpy):

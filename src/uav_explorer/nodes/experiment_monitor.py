@@ -11,7 +11,7 @@ import rospy
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import PointCloud2
 
-from uav_explorer import conversions, trial
+from uav_explorer import conversions, geometry, trial
 from uav_explorer.msg import Collision, Counter, Coverage
 from uav_explorer.nodes.common import Acknowledger, call_service, fatal, init_node, load_world_or_exit, read_params
 from uav_explorer.params import Param, Spec, non_negative, positive
@@ -128,7 +128,7 @@ class ExperimentMonitor:
             if self.wall_start is None and ns > 0:
                 self.wall_start = time.monotonic()
             if self.last_pos is not None:
-                self.path_length += float(np.linalg.norm(pos - self.last_pos))
+                self.path_length += geometry.step_length(self.last_pos, pos)  # the same on every CPU
             self.last_pos = pos
             self.series['path_length_m'].append((ns, self.path_length))
             if self.states % TRAIL_EVERY == 0:
