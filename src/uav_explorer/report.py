@@ -479,8 +479,7 @@ def claims(trials, paper, alpha=ALPHA):
             lo, hi = closest['ci']
             r['paper_in_ci'] = bool(lo <= r['paper_diff_pp'] <= hi)
         where = (lambda t: '%s in %s' % (t['b'], t['world'])) if kind == 'best' else (lambda t: t['b'])
-        what = ('the lead of %s over %s in %s, than in %s' % (c['a'], c['b'], c['world'], c['than_world'])
-                if kind == 'gap' else None)
+        what = ('the lead of %s over %s' % (c['a'], c['b'])) if kind == 'gap' else None
         unit = ' ' + r['unit'] if r['unit'] else ''
         if not failing:
             r['why'] = 'p = %.3g < %g' % (worst['p'], alpha)
@@ -488,8 +487,9 @@ def claims(trials, paper, alpha=ALPHA):
                 r['why'] += ' against all %d; closest: %s (%+.1f%s)' % (len(tests), where(closest),
                                                                       closest['diff'], unit)
         elif kind == 'gap':
-            r['why'] = 'p = %.3g >= %g: %s not significantly %s (%+.1f%s)' % (
-                worst['p'], alpha, what, 'larger' if m.sign > 0 else 'smaller', closest['diff'], unit)
+            r['why'] = 'p = %.3g >= %g: %s not significantly %s in %s than in %s (%+.1f%s)' % (
+                worst['p'], alpha, what, 'larger' if m.sign > 0 else 'smaller', c['world'], c['than_world'],
+                closest['diff'], unit)
         else:
             r['why'] = '; '.join('p = %.3g >= %g: %s not significantly %s %s (%+.1f%s)'
                                  % (t['p'], alpha, c['a'], _verb(m), where(t), t['diff'], unit) for t in failing)

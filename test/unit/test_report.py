@@ -376,7 +376,9 @@ def test_a_gap_claim_tests_a_difference_of_differences(tmp_path):
     assert c['holds'] is True and c['diff'] == pytest.approx(21.0 - 1.0)
     assert c['world'] == 'single_target vs pillar_hall'
     (c,) = report.claims(trials, {'claims': [dict(claim, world='pillar_hall', than_world='single_target')]})
-    assert c['holds'] is False and 'not significantly larger' in c['why']
+    assert c['holds'] is False
+    assert 'the lead of frontier_random over frontier not significantly larger in pillar_hall than in ' \
+           'single_target' in c['why']
 
 
 @pytest.mark.parametrize('keys, message', [
