@@ -139,10 +139,15 @@ def keep(src, dest, step=STEP):
     trials, sweep = collect(src, step)
     mine = os.path.join(dest, 'sweep.json')
     if sweep is not None and os.path.isfile(mine):
-        theirs, ours = read_object(mine).get('settings'), sweep.get('settings')
+        held = read_object(mine)
+        theirs, ours = held.get('settings'), sweep.get('settings')
         if theirs != ours:
             raise RecordsError('%s holds a sweep of other settings (%s); %s has %s: use another DEST'
                                % (dest, json.dumps(theirs), src, json.dumps(ours)))
+        # two sweeps of the same settings into one DEST (another strategy, a resumed copy): keep the
+        # runs DEST already lists, then src's that it does not
+        runs = list(held.get('runs') or [])
+        sweep = dict(sweep, runs=runs + [r for r in sweep.get('runs') or [] if r not in runs])
     try:
         os.makedirs(dest, exist_ok=True)
         tempfile.NamedTemporaryFile(dir=dest, prefix='.probe-').close()

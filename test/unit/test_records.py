@@ -117,6 +117,20 @@ def test_a_trial_already_there_is_left_alone(tmp_path):
     assert records.keep(str(full), str(kept)) == (1, 7)
 
 
+def test_two_sweeps_into_one_dest_keep_both_runs(tmp_path):
+    # the paper strategies, then view_gain on the same worlds and settings, kept in one records folder
+    first, second, kept = a_sweep(tmp_path / 'first'), tmp_path / 'second', tmp_path / 'kept'
+    records.keep(str(first), str(kept))
+    second.mkdir()
+    add_trial(second, 'single_target', 'view_gain', 0, 0.99)
+    (second / 'sweep.json').write_text(json.dumps({'settings': SETTINGS, 'runs': [{'jobs': 1, 'trials_run': 1}]}))
+    assert records.keep(str(second), str(kept)) == (1, 0)
+    runs = json.loads((kept / 'sweep.json').read_text())['runs']
+    assert runs == [{'jobs': 3, 'trials_run': 7}, {'jobs': 1, 'trials_run': 1}]
+    records.keep(str(second), str(kept))            # again: nothing new, no run listed twice
+    assert json.loads((kept / 'sweep.json').read_text())['runs'] == runs
+
+
 def test_bad_input_is_refused_before_anything_is_written(tmp_path):
     with pytest.raises(records.RecordsError, match='no trials under .*summary.json'):
         records.keep(str(tmp_path), str(tmp_path / 'dest'))
