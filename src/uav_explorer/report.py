@@ -357,18 +357,27 @@ def _sample(trials, world, strategy, m):
     """
     if m.at is None and m.time_to is None:
         return _values(trials, world, strategy, m.metric), None
-    values, reached = [], []
-    for t in _with_column(_ok(trials, world, strategy), m.metric):
+    cell = _with_column(_ok(trials, world, strategy), m.metric)
+    if m.time_to is not None:
+        rows = _times_to(cell, m.metric, m.time_to)
+        return np.array([r[1] for r in rows], dtype=float), np.array([r[2] for r in rows], dtype=bool)
+    values = []
+    for t in cell:
         c = curves.load_curve(t['dir'], (m.metric,))
-        if c is None:
-            continue
-        if m.time_to is not None:
-            time, ok = curves.time_to(c, m.metric, m.time_to)
-            values.append(time)
-            reached.append(ok)
-        elif c[0][-1] >= m.at:
+        if c is not None and c[0][-1] >= m.at:
             values.append(float(np.interp(m.at, c[0], c[1][m.metric])))
-    return np.array(values, dtype=float), (np.array(reached, dtype=bool) if m.time_to is not None else None)
+    return np.array(values, dtype=float), None
+
+
+def _times_to(cell, metric, level):
+    """[(seed, time [s], reached)] of a cell's trials with a usable curve (:func:`curves.time_to`): what
+    the time-to table and a ``time_to`` claim both read."""
+    rows = []
+    for t in cell:
+        c = curves.load_curve(t['dir'], (metric,))
+        if c is not None:
+            rows.append((t['seed'], *curves.time_to(c, metric, level)))
+    return rows
 
 
 def _lower_median(x):
@@ -661,11 +670,7 @@ def time_to(trials, metric=TIME_TO[0], level=TIME_TO[1], paper=None):
     worlds, strategies = _layout(trials, paper) if trials else ([], [])
     for w in worlds:
         for s in strategies:
-            rows = []
-            for t in _ok(trials, w, s):
-                c = curves.load_curve(t['dir'], (metric,))
-                if c is not None:
-                    rows.append((t['seed'], *curves.time_to(c, metric, level)))
+            rows = _times_to(_ok(trials, w, s), metric, level)
             if not rows:
                 continue
             rows.sort(key=lambda r: (isinstance(r[0], str), r[0]))
@@ -732,7 +737,7 @@ def write_report(out_dir, paper_path=None, claim_paths=(), others=()):
         ValueError: no trials under out_dir, a malformed summary.json or paper file.
         OSError: a file cannot be read or written.
     """
-    trials = load_sweeps(out_dir, tuple(others))
+    trials = load_sweeps(out_dir, others)
     if not trials:
         raise ValueError(no_trials(out_dir))
     paper = load_paper(paper_path)
