@@ -4,6 +4,7 @@
   <arg name="world" default="single_target"/>
   <arg name="rviz" default="false"/>
   <arg name="marker_period" default="1.0" doc="[s] of sim time between full map markers (occupied_cells_vis_array)"/>
+  <arg name="brake" default="false" doc="load config/occupancy_grid_brake.yaml: Unknown Cells beside Occupied ones keep the planner away (cluttered worlds; false: as docs/reproduction was recorded)"/>
 
   <node pkg="uav_explorer" type="octomap_server" name="octomap_server" output="screen" required="true">
     <rosparam command="load" file="$(find uav_explorer)/config/octomap_server.yaml"/>
@@ -14,6 +15,7 @@
 
   <node pkg="uav_explorer" type="occupancy_grid" name="occupancy_grid" output="screen" required="true">
     <rosparam command="load" file="$(find uav_explorer)/config/occupancy_grid.yaml"/>
+    <rosparam if="$(arg brake)" command="load" file="$(find uav_explorer)/config/occupancy_grid_brake.yaml"/>
     <param name="world" value="$(arg world)"/>
   </node>
 

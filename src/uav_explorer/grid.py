@@ -30,6 +30,10 @@ a surface that lies inside a Cell (a table top at 0.75 m in the Cell 0.7-0.8 m) 
 down and "cleared" by beams passing over it in the same Cell, and a planner that forgot it flew into
 it. It is kept per Region, not per Cell: range noise puts hits one Cell beyond a surface, and Cells
 kept for good would thicken every surface by a Cell, closing 1.6 m doors to a 0.5 m Region grid.
+With ``surface_reach`` (cluttered worlds) UNKNOWN Cells within that many Cells (Chebyshev) of an
+OCCUPIED Cell count as OCCUPIED in this mask: a surface seen in part goes on where the scan plane
+has not been yet. Without it a goal 0.47 m from every mapped Cell of a duck on a table was 0.32 m
+from its unseen top, and the frame touched it (office, frontier_random, seed 2, t = 300 s).
 """
 import logging
 import math
@@ -57,6 +61,22 @@ def _logit(p):
     return math.log(p / (1.0 - p))
 
 
+def _chebyshev_dilation(mask, k):
+    """np.ndarray: bool, True within Chebyshev distance k (entries) of a True entry of mask
+    (separable: a running OR of 2k + 1 shifts per axis; nothing beyond the array)."""
+    out = mask.copy()
+    for axis in range(mask.ndim):
+        src = out.copy()
+        n = mask.shape[axis]
+        for shift in range(1, min(k, n - 1) + 1):
+            lo = [slice(None)] * mask.ndim
+            hi = [slice(None)] * mask.ndim
+            lo[axis], hi[axis] = slice(0, n - shift), slice(shift, n)
+            out[tuple(lo)] |= src[tuple(hi)]
+            out[tuple(hi)] |= src[tuple(lo)]
+    return out
+
+
 class OccupancyGrid:
     """Cells with occupancy, Regions with status, built from scans.
 
@@ -72,6 +92,9 @@ class OccupancyGrid:
         count_hits, count_misses (int): thresholds (counts).
         region_occupied_min (int): OCCUPIED Cells that make a Region OCCUPIED.
         region_free_fraction (float): fraction of FREE Cells that makes a Region FREE.
+        keep_obstacles (bool): a Region once OCCUPIED stays out of the planning mask.
+        surface_reach (int): UNKNOWN Cells within this many Cells (Chebyshev) of an OCCUPIED Cell
+            count as OCCUPIED in the planning mask; 0 (the default): only OCCUPIED Cells count.
 
     Raises:
         ValueError: on inconsistent resolutions or parameters.
@@ -86,12 +109,13 @@ class OccupancyGrid:
 
     def __init__(self, lo, hi, cell_res=0.1, region_res=0.5, update='logodds', hit=0.7, miss=0.4,
                  clamp_min=0.12, clamp_max=0.97, occupied_threshold=0.5, count_hits=1, count_misses=1,
-                 region_occupied_min=2, region_free_fraction=0.25, keep_obstacles=False):
+                 region_occupied_min=2, region_free_fraction=0.25, keep_obstacles=False, surface_reach=0):
         self._args = dict(lo=lo, hi=hi, cell_res=cell_res, region_res=region_res, update=update, hit=hit,
                           miss=miss, clamp_min=clamp_min, clamp_max=clamp_max,
                           occupied_threshold=occupied_threshold, count_hits=count_hits,
                           count_misses=count_misses, region_occupied_min=region_occupied_min,
-                          region_free_fraction=region_free_fraction, keep_obstacles=keep_obstacles)
+                          region_free_fraction=region_free_fraction, keep_obstacles=keep_obstacles,
+                          surface_reach=surface_reach)
         ratio = region_res / cell_res
         self.ratio = int(round(ratio))
         if self.ratio < 1 or abs(ratio - self.ratio) > 1e-6:
@@ -106,6 +130,10 @@ class OccupancyGrid:
             raise ValueError('OccupancyGrid: count_hits, count_misses and region_occupied_min must be >= 1')
         if not 0 < region_free_fraction <= 1:
             raise ValueError('OccupancyGrid: region_free_fraction must be in (0, 1]')
+        if int(surface_reach) != surface_reach or surface_reach < 0:
+            raise ValueError('OccupancyGrid: surface_reach must be a whole number of Cells >= 0, got %r'
+                             % (surface_reach,))
+        self.surface_reach = int(surface_reach)
         self.regions = GridSpec.from_bounds(lo, hi, region_res)
         self.cells = GridSpec(self.regions.lo, cell_res, np.array(self.regions.shape) * self.ratio)
         self.update = update
@@ -338,6 +366,10 @@ class OccupancyGrid:
             self._occ_pad = np.zeros((nx + pad_lo + pad_hi, ny, nz), dtype=bool)
         occ = self._occ_pad
         np.equal(self._state.reshape(nx, ny, nz), OCCUPIED, out=occ[pad_lo:pad_lo + nx])
+        if self.surface_reach:
+            grown = _chebyshev_dilation(occ[pad_lo:pad_lo + nx], self.surface_reach)
+            grown &= self._state.reshape(nx, ny, nz) == UNKNOWN
+            occ[pad_lo:pad_lo + nx] |= grown
         # x: the nearest occupied Cell along x for each (Region x, Cell y, Cell z), as a rank into
         # the sorted gaps; writing far ranks first lets near ones overwrite them.
         order = np.argsort(gap, kind='stable')

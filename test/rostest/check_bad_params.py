@@ -51,6 +51,12 @@ class BadParamsCheck(unittest.TestCase):
         self.assertIn('~brake_release: must be below ~brake_speed (0.5 m/s), got 0.6', r.stderr)
         self.assertNotIn('Traceback', r.stdout + r.stderr)
 
+    def test_a_surface_reach_that_is_not_whole_cells_is_named(self):
+        r = start('occupancy_grid', '_surface_reach:=0.15')
+        self.assertNotEqual(r.returncode, 0, r.stdout + r.stderr)
+        self.assertIn('~surface_reach: must be a whole number of Cells (~cell_resolution 0.1 m), got 0.15 m', r.stderr)
+        self.assertNotIn('Traceback', r.stdout + r.stderr)
+
     def test_a_world_file_that_does_not_exist_is_named(self):
         self.check('occupancy_grid', '_world:=/nonexistent/room.yaml', '~world: ')
 

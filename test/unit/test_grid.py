@@ -2,6 +2,7 @@
 import math
 
 import numpy as np
+from scipy import ndimage
 import pytest
 
 from uav_explorer import frontier
@@ -195,14 +196,41 @@ def test_a_surface_hit_and_then_passed_over_in_its_cell_stays_an_obstacle_only_w
     assert g.region_status()[region] == UNKNOWN and not g.inflated()[region]
 
 
-@pytest.mark.parametrize('cell_res, region_res, radius, margin', [
-    (0.1, 0.5, 0.25, 0.1), (0.25, 0.5, 0.25, 0.1), (0.1, 0.3, 0.4, 0.05), (0.2, 0.2, 0.25, 0.0)])
-def test_inflation_matches_brute_force_box_distance(cell_res, region_res, radius, margin):
+def test_unknown_cells_beside_a_seen_surface_keep_the_planner_away_only_with_surface_reach():
+    # The office collision in miniature: Region (4, 4, 2), centre (2.25, 2.25, 1.25); the nearest
+    # mapped Cell of a surface, [2.7, 2.8] in x, is 0.45 m away, beyond radius + margin = 0.4 m; the
+    # surface goes on, unseen, in the Unknown Cells [2.5, 2.7] between them.
+    def grid(unknown, occupied, reach):
+        g = OccupancyGrid((0, 0, 0), (4, 4, 2), surface_reach=reach)
+        s = np.full(g.cells.shape, FREE, np.uint8)
+        for x in unknown:
+            s[cell(g, [x, 2.25, 1.25])] = UNKNOWN
+        s[cell(g, [occupied, 2.25, 1.25])] = OCCUPIED
+        g.set_cell_state(s)
+        assert g.region_status()[4, 4, 2] == FREE
+        return g.passable(radius=0.25, margin=0.15)[4, 4, 2]
+    assert grid([2.55, 2.65], 2.75, reach=0)        # only Occupied Cells count: the goal looks clear
+    assert not grid([2.55, 2.65], 2.75, reach=1)    # the Unknown Cell beside the surface, 0.35 m away
+    assert not grid([2.55, 2.65], 2.75, reach=2)
+    assert grid([], 2.75, reach=2)                  # seen free, they do not count
+    # Unknown Cells farther than surface_reach Cells from every Occupied one do not count either.
+    assert grid([2.55, 2.65], 2.95, reach=2) and not grid([2.55, 2.65], 2.95, reach=3)
+    with pytest.raises(ValueError, match='surface_reach'):
+        OccupancyGrid((0, 0, 0), (4, 4, 2), surface_reach=1.5)
+
+
+@pytest.mark.parametrize('cell_res, region_res, radius, margin, reach', [
+    (0.1, 0.5, 0.25, 0.1, 0), (0.25, 0.5, 0.25, 0.1, 0), (0.1, 0.3, 0.4, 0.05, 0), (0.2, 0.2, 0.25, 0.0, 0),
+    (0.1, 0.5, 0.25, 0.15, 2), (0.2, 0.2, 0.25, 0.0, 1)])
+def test_inflation_matches_brute_force_box_distance(cell_res, region_res, radius, margin, reach):
     rng = np.random.default_rng(7)
-    g = OccupancyGrid([0.3, -1.0, 0.0], [4.3, 2.0, 2.4], cell_res=cell_res, region_res=region_res)
+    g = OccupancyGrid([0.3, -1.0, 0.0], [4.3, 2.0, 2.4], cell_res=cell_res, region_res=region_res,
+                      surface_reach=reach)
     s = rng.choice([UNKNOWN, FREE, OCCUPIED], size=g.cells.shape, p=[0.1, 0.88, 0.02]).astype(np.uint8)
     g.set_cell_state(s)
-    occ = np.argwhere(s == OCCUPIED)
+    # with surface_reach, Unknown Cells that many Cells (Chebyshev) from an Occupied one are obstacles
+    grown = ndimage.maximum_filter(s == OCCUPIED, size=2 * reach + 1, mode='constant') if reach else False
+    occ = np.argwhere((s == OCCUPIED) | (grown & (s == UNKNOWN)))
     lo = g.cells.lo + occ * g.cells.res
     hi = lo + g.cells.res
     c = g.region_centers().reshape(-1, 1, 3)

@@ -16,7 +16,7 @@ def test_every_node_config_is_a_spec():
     yamls = {os.path.basename(p)[:-len('.yaml')] for p in glob.glob(resources.config('*.yaml'))}
     yamls.discard('paper_table2')  # the report's claims, not a node's parameters
     yamls.discard('view_gain_claims')  # the same, of the view_gain study
-    yamls.discard('controller_brake')  # an overlay of controller.yaml (brake:=true)
+    yamls -= {n for n in yamls if n.endswith('_brake')}  # overlays for brake:=true (test below)
     yamls.discard('dask')  # Dask's own settings for the sweep's cluster (Dask reads it, not a node)
     assert yamls == set(SPECS), 'config/*.yaml without a node, or a node without a YAML'
 
@@ -30,6 +30,17 @@ def test_yaml_keys_are_read_and_defaults_are_valid(node):
     values = spec.read(lambda name: params.MISSING, defaults)
     for name, v in defaults.items():
         assert values[name] == v
+
+
+@pytest.mark.parametrize('overlay', sorted(os.path.basename(p) for p in glob.glob(resources.config('*_brake.yaml'))))
+def test_brake_overlays_set_valid_parameters_of_their_node(overlay):
+    spec = SPECS[overlay[:-len('_brake.yaml')]]
+    defaults = spec.load_defaults(resources.config(spec.yaml_name))
+    over = spec.load_defaults(resources.config(overlay))
+    assert over, overlay
+    assert set(over) <= set(defaults), '%s sets what %s does not have' % (overlay, spec.yaml_name)
+    assert spec.problems(dict(defaults, **over)) == []
+    assert all(over[k] != defaults[k] for k in over), 'an overlay key that changes nothing'
 
 
 def test_readme_parameter_table_matches():

@@ -83,6 +83,9 @@ class ExperimentMonitor:
         brake = rospy.get_param('controller/brake_speed', 0.0)  # said only when on: the paper's law is the default
         if brake:
             self.info['brake_speed'] = brake
+        reach = rospy.get_param('occupancy_grid/surface_reach', 0.0)  # the same: said only when on
+        if reach:
+            self.info['surface_reach'] = reach
         self.stall_timeout = P['stall_timeout']
         self.service_timeout = P['service_timeout']
         self.save_timeout = P['save_timeout']

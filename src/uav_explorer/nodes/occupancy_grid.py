@@ -41,6 +41,9 @@ PARAMS = Spec('occupancy_grid', [
     Param('quadrotor_radius', float, '[m] occupied space is inflated by it for planning', non_negative),
     Param('inflation_margin', float, '[m] tracking-error allowance added to the radius', non_negative),
     Param('keep_obstacles', bool, 'a Region once Occupied stays out of the planning mask (not of coverage)'),
+    Param('surface_reach', float, '[m] Unknown Cells this near an Occupied one (Chebyshev, whole Cells) count as '
+          'occupied in the planning mask; 0: only Occupied Cells (brake:=true loads occupancy_grid_brake.yaml)',
+          non_negative),
     Param('clear_range', float, '[m] how far a beam without return clears', positive),
     Param('grid_period', float, "[s] sim time between Region grid and coverage messages, a multiple of the sim's "
           'sync period', positive),
@@ -80,6 +83,10 @@ class OccupancyGridNode:
     def __init__(self):
         P = read_params(PARAMS)
         self.world = load_world_or_exit(P['world'])
+        reach = P['surface_reach'] / P['cell_resolution']
+        if abs(reach - round(reach)) > 1e-6:
+            fatal('~surface_reach: must be a whole number of Cells (~cell_resolution %g m), got %g m'
+                  % (P['cell_resolution'], P['surface_reach']))
         try:
             self.grid = OccupancyGrid(
                 self.world.bounds_min, self.world.bounds_max, cell_res=P['cell_resolution'],
@@ -87,7 +94,8 @@ class OccupancyGridNode:
                 miss=P['sensor_model/miss'], clamp_min=P['sensor_model/min'], clamp_max=P['sensor_model/max'],
                 occupied_threshold=P['occupied_threshold'], count_hits=P['counts/hits'],
                 count_misses=P['counts/misses'], region_occupied_min=P['region/occupied_min'],
-                region_free_fraction=P['region/free_fraction'], keep_obstacles=P['keep_obstacles'])
+                region_free_fraction=P['region/free_fraction'], keep_obstacles=P['keep_obstacles'],
+                surface_reach=int(round(reach)))
         except (ValueError, TypeError) as e:
             fatal('bad parameter: %s' % e)
         self.method = P['frontier_method']
