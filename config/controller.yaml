@@ -11,5 +11,7 @@ max_yaw_rate: 1.0
 brake_speed: 0.0             # [m/s] a plan that turns the quadrotor round above this speed starts with a hover;
                              # 0: the paper's law, as docs/reproduction was recorded (controller_brake.yaml: 0.8)
 brake_release: 0.2           # [m/s] ... which ends below this speed (controller.ReversalBrake)
-brake_near: 0.3              # [m] ... and only near an Occupied Region of the plan's region_grid
+brake_near: 0.3              # [m] ... and only near an Occupied Region of the plan's region_grid, measured
+                             # from the way it stops (its velocity, |v|^2 / (2 brake_decel) long)
+brake_decel: 2.0             # [m/s^2] about what the attitude loop reaches (controller.ReversalBrake)
 lockstep: true               # acknowledge control ticks on `processed` for the sim's back-pressure

@@ -157,9 +157,9 @@ class ReversalBrake:
     was planned clear.
 
     The rule: at the first command of a new path, if the quadrotor is faster than ``speed``, the
-    command points more than 90 degrees away from its motion and an obstacle is near (the caller
-    says; see :func:`obstacle_near`), command zero velocity until it is slower than ``release``; then
-    follow the path. ``speed`` 0 turns the brake off. Far from obstacles a turn-back costs nothing and
+    command points more than 90 degrees away from its motion and an obstacle is near the way it
+    stops (the caller says; see :func:`obstacle_ahead`), command zero velocity until it is slower
+    than ``release``; then the caller follows the path from its start (:func:`after_brake`). ``speed`` 0 turns the brake off. Far from obstacles a turn-back costs nothing and
     the brake would only slow the exploration down: random walk turns back about once a second.
 
     Args:
@@ -233,6 +233,55 @@ def obstacle_near(occupied, origin, res, position, distance):
         return False
     gap = np.maximum(np.maximum(idx - p, p - (idx + 1)), 0.0)    # per axis, to each box [Regions]
     return bool(np.min(np.einsum('ij,ij->i', gap, gap)) <= d * d)
+
+
+def after_brake(points, position, step=0.05):
+    """The path to follow once a brake has stopped the quadrotor: back to where the plan starts (the
+    way it came: the stopping path), then the plan. Picking the plan up from where it stopped
+    instead cut the corner between the two and took the centre 0.35 m from pillar_2 in a model of
+    pillar_hall/random_walk/0 at t = 89.5 s (0.43 m with this; test_controller).
+
+    Args:
+        points (array-like): (N, 3) the plan's poses [m].
+        position (array-like): (3,) where the quadrotor stopped [m].
+        step (float): densification [m].
+
+    Returns:
+        np.ndarray: (M, 3) the densified path.
+    """
+    pts = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+    return densify(np.vstack([np.asarray(position, dtype=np.float64).reshape(1, 3), pts]), step)
+
+
+def obstacle_ahead(occupied, origin, res, position, velocity, decel, distance, step=0.05):
+    """Whether an Occupied Region lies within ``distance`` of the way the quadrotor goes while it
+    brakes: the straight stopping path from ``position`` along ``velocity``, |v|^2 / (2 decel) long.
+
+    The test at the position alone missed pillar_hall/random_walk/0 at t = 89.5 s (with
+    surface_reach): the nearest Occupied Region was 0.33 m away, beyond ``brake_near`` 0.3 m, but the
+    quadrotor flew at it at 1.42 m/s, and a new plan turned it round; it stopped 0.4 m on and a frame
+    corner touched the pillar.
+
+    Args:
+        occupied, origin, res: as :func:`obstacle_near`.
+        position, velocity (array-like): (3,) [m], [m/s].
+        decel (float): [m/s^2] > 0, the deceleration the brake reaches.
+        distance (float): [m] >= 0.
+        step (float): [m] spacing of the points tested along the path (the test is exact at them).
+
+    Returns:
+        bool
+    """
+    p = np.asarray(position, dtype=np.float64)
+    v = np.asarray(velocity, dtype=np.float64)
+    speed = math.sqrt(float(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]))
+    length = speed * speed / (2.0 * decel)
+    n = int(math.ceil(length / step)) if speed > 0 else 0
+    for k in range(n + 1):
+        q = p + v * (length * k / n / speed) if n else p
+        if obstacle_near(occupied, origin, res, q, distance):
+            return True
+    return False
 
 
 def wrap_angle(a):

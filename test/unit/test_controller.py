@@ -125,21 +125,31 @@ def test_yaw_rate_hold_and_travel():
         controller.yaw_rate(0.0, [1, 0, 0], 'spin')
 
 
-def fly_reversal(brake, a_max=2.0, dt=0.05, steps=200):
-    """pillar_hall/random_walk/0 at t = 133.25 s, on a vehicle that accelerates at most a_max: flying
-    +y at 1.15 m/s 0.45 m beside a pillar, a new plan turns back and west, round the pillar's side.
-    Returns the smallest gap [m] from the quadrotor's centre to the pillar's surface."""
-    pillar, radius = np.array([5.0, 7.0]), 0.3
-    path = densify(np.array([[5.72, 6.59, 3.25], [5.75, 6.25, 3.25], [5.25, 6.25, 3.25], [4.75, 6.25, 3.25],
-                             [4.25, 6.25, 3.25], [4.25, 6.75, 3.25]]))
+def fly_new_plan(brake, pillar, points, v0, a_max=2.0, dt=0.05, steps=200):
+    """A new plan taken in flight, as the controller node does it, on a vehicle that accelerates at
+    most a_max: the follower's command through the brake, whose near test asks the pillar's Occupied
+    Regions (0.5 m) along the way the quadrotor stops; once stopped, back to the plan's start
+    (after_brake). Returns the smallest gap [m] from the quadrotor's centre to the pillar's surface."""
+    pillar, radius, res = np.asarray(pillar, dtype=float), 0.3, 0.5
+    occupied = np.zeros((40, 40, 10), dtype=bool)
+    lo, hi = np.floor((pillar - radius) / res).astype(int), np.floor((pillar + radius) / res).astype(int)
+    occupied[lo[0]:hi[0] + 1, lo[1]:hi[1] + 1, :] = True
+    points = np.asarray(points, dtype=float)
+    path = densify(points)
     f = PathFollower(lookahead=0.6, gain=1.6)
     brake.new_path()
-    p, v, gap = path[0].copy(), np.array([0.0, 1.15, 0.0]), np.inf
+    p, v, gap = points[0].copy(), np.asarray(v0, dtype=float), np.inf
     for _ in range(steps):
         c, _ = f.command(path, p)
-        c, braking = brake.filter(c, v)
+        was_braking = brake.braking
+        c, braking = brake.filter(c, v, near=lambda: controller.obstacle_ahead(occupied, (0, 0, 0), res, p, v,
+                                                                              2.0, 0.3))
         if braking:
             f.reset()
+        if was_braking and not braking:
+            path = controller.after_brake(points, p)
+            f.reset()
+            c, _ = f.command(path, p)
         dv = c - v
         n = np.linalg.norm(dv)
         if n > a_max * dt:
@@ -150,12 +160,48 @@ def fly_reversal(brake, a_max=2.0, dt=0.05, steps=200):
     return gap
 
 
-def test_the_reversal_brake_keeps_the_frame_corner_off_the_pillar():
+#: pillar_hall/random_walk/0 at t = 133.25 s (without surface_reach): flying +y at 1.15 m/s 0.45 m
+#: beside pillar_9, a new plan turns back and west, round the pillar's side.
+TURN_133 = dict(pillar=[5.0, 7.0], v0=[0.0, 1.15, 0.0],
+                points=[[5.72, 6.59, 3.25], [5.75, 6.25, 3.25], [5.25, 6.25, 3.25], [4.75, 6.25, 3.25],
+                        [4.25, 6.25, 3.25], [4.25, 6.75, 3.25]])
+#: the same trial at t = 89.5 s (with surface_reach): flying -y at 1.42 m/s towards pillar_2's side,
+#: 0.33 m from its nearest Occupied Region, a new plan turns it west and up, 92 degrees off its motion.
+TURN_89 = dict(pillar=[3.0, 5.0], v0=[0.15, -1.42, 0.06],
+               points=[[3.71, 5.75, 1.22], [3.75, 5.75, 1.25], [3.25, 5.75, 1.75], [2.75, 5.75, 1.75],
+                       [2.25, 5.75, 1.75]])
+
+
+@pytest.mark.parametrize('case', [TURN_133, TURN_89], ids=['t133', 't89'])
+def test_the_reversal_brake_keeps_the_frame_corner_off_the_pillar(case):
     corner = 0.354  # a 0.5 x 0.5 m frame's corner from its centre
     off = controller.ReversalBrake(speed=0.0)
-    assert fly_reversal(off) < corner and off.brakes == 0        # the cut that touched
+    assert fly_new_plan(off, **case) < corner and off.brakes == 0        # the cut that touched
     on = controller.ReversalBrake(speed=0.8, release=0.2)
-    assert fly_reversal(on) > corner + 0.03 and on.brakes == 1
+    assert fly_new_plan(on, **case) > corner + 0.05 and on.brakes == 1
+
+
+def test_the_way_the_quadrotor_stops_is_what_the_brake_asks_about():
+    # TURN_89: the nearest Occupied Region is 0.33 m from the position, beyond brake_near 0.3 m, but
+    # 0.21 m from where the quadrotor comes to a stop, 0.50 m on (1.42^2 / (2 * 2)).
+    occupied = np.zeros((10, 14, 8), dtype=bool)
+    occupied[6, 10, :] = True                # [3.0, 3.5] x [5.0, 5.5]: pillar_2's Region
+    p, v = np.array([3.71, 5.75, 1.22]), np.array([0.15, -1.42, 0.06])
+    assert not controller.obstacle_near(occupied, (0, 0, 0), 0.5, p, 0.3)
+    assert controller.obstacle_ahead(occupied, (0, 0, 0), 0.5, p, v, 2.0, 0.3)
+    assert not controller.obstacle_ahead(occupied, (0, 0, 0), 0.5, p, v, 100.0, 0.3)  # stops within 1 cm
+    assert not controller.obstacle_ahead(occupied, (0, 0, 0), 0.5, p, -v, 2.0, 0.3)   # flying away from it
+    assert not controller.obstacle_ahead(occupied, (0, 0, 0), 0.5, p, np.zeros(3), 2.0, 0.3)
+    assert controller.obstacle_ahead(occupied, (0, 0, 0), 0.5, p, np.zeros(3), 2.0, 0.34)  # hovering: the position
+
+
+def test_after_a_brake_the_path_goes_back_to_the_plan_start_first():
+    plan = np.array([[0.0, 0, 1], [1.0, 0, 1]])
+    path = controller.after_brake(plan, [0.0, -0.5, 1.0], step=0.05)
+    np.testing.assert_allclose(path[0], [0.0, -0.5, 1.0])
+    assert np.any(np.all(np.isclose(path, [0.0, 0, 1]), axis=1))       # through the plan's start
+    np.testing.assert_allclose(path[-1], [1.0, 0, 1])
+    assert len(path) == 31                                              # 0.5 m + 1 m at 0.05 m
 
 
 def test_the_reversal_brake_only_acts_on_a_new_path_that_turns_back_at_speed():

@@ -32,7 +32,9 @@ PARAMS = Spec('controller', [
           'with a hover (controller.ReversalBrake); 0: never', non_negative),
     Param('brake_release', float, '[m/s] the hover ends below this speed', positive),
     Param('brake_near', float, '[m] ... and only when an Occupied Region (region_grid of the plan\'s stamp) '
-          'is this close', non_negative),
+          'is this close to the way the quadrotor stops (controller.obstacle_ahead)', non_negative),
+    Param('brake_decel', float, '[m/s^2] the deceleration that way is worked out with: |v|^2 / (2 decel) long',
+          positive),
     Param('lockstep', bool, "acknowledge on `processed` (false: the node runs free, as in replay)"),
 ])
 
@@ -78,6 +80,7 @@ class ControllerNode:
             fatal('~brake_release: must be below ~brake_speed (%g m/s), got %g' % (P['brake_speed'],
                                                                                  P['brake_release']))
         self.brake_near = P['brake_near']
+        self.brake_decel = P['brake_decel']
         self.lockstep = P['lockstep']
         self.grids = {}        # stamp ns -> (occupied (nx, ny, nz) bool, origin, res), for the brake
         self.grid = None       # the one of the plan being followed
@@ -85,6 +88,7 @@ class ControllerNode:
         self.yaw_gain = P['yaw_gain']
         self.max_yaw_rate = P['max_yaw_rate']
         self.path = None
+        self.points = None     # the plan's poses, for the path after a brake
         self.plan_stamp = 0
         self.tick = None       # (stamp, position, yaw, world-frame velocity) of the newest control tick
         self.state_ns = -1     # stamp of the newest state handled
@@ -151,6 +155,7 @@ class ControllerNode:
         yaw = conversions.plan_yaw(msg)
         if yaw is not None:
             self.goal_yaw = yaw
+        self.points = points
         self.path = controller.densify(points, self.step) if len(points) else None
         self.follower.reset()
         self.brake.new_path()
@@ -187,8 +192,13 @@ class ControllerNode:
         if self.path is None:
             return
         v, _ = self.follower.command(self.path, pos)
-        v, braking = self.brake.filter(v, vel, near=lambda: bool(self.grid) and controller.obstacle_near(
-            *self.grid, pos, self.brake_near))
+        was_braking = self.brake.braking
+        v, braking = self.brake.filter(v, vel, near=lambda: bool(self.grid) and controller.obstacle_ahead(
+            *self.grid, pos, vel, self.brake_decel, self.brake_near))
+        if was_braking and not braking:  # stopped: back along the way it came to the plan's start, then on
+            self.path = controller.after_brake(self.points, pos, self.step)
+            self.follower.reset()
+            v, _ = self.follower.command(self.path, pos)
         if braking:  # the nearest-point search starts again from the path's first point when it ends
             self.follower.reset()
             if self.brake.brakes != self.logged_brakes:
