@@ -21,8 +21,11 @@ predefined:
 # random_walk: no parameters
 frontier:
   min_distance: 1.5          # [m] frontier distance preference (A* path cost)
+  visit_radius: 0.0          # [m] 0: a frontier is visited when stood in (as docs/reproduction was
+                             # recorded); nbv_planner_brake.yaml: the arrival tolerance
 frontier_random:
   min_distance: 1.5          # [m] as frontier's
+  visit_radius: 0.0          # [m] as frontier's
   sigma: 1.0                 # [m] Gaussian noise on the scores
   mode: gaussian             # gaussian (the paper's text) or seed_code
   p_random: 0.3              # seed_code mode: probability of a random-walk step

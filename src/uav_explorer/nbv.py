@@ -11,7 +11,9 @@ same sequence of views give the same sequence of goals. Ties (equal path costs) 
 (C-order) Region index.
 """
 import dataclasses
+import itertools
 import logging
+import math
 
 import numpy as np
 
@@ -205,25 +207,51 @@ class Frontier:
     back to frontiers as soon as fresh ones appear). Returning to them instead kept a 570 s trial
     circling a handful of unresolvable frontiers for 500 s.
 
+    A goal counts as reached within the planner's arrival tolerance (0.3 m), so the quadrotor can
+    arrive at a frontier from the Region beside it and never stand in it: on office/frontier_random/2
+    it then flew between two such frontiers, (0.75, 7.75, 2.25) and (0.75, 6.25, 2.25), arriving
+    0.27 m short of each from x = 1.02, for the last 370 s of the trial. With ``visit_radius`` > 0
+    the Regions whose centres are that near the quadrotor are visited too (the cluttered-world
+    setting sets the arrival tolerance; 0, the default, is the rule docs/reproduction was recorded with).
+
     Args:
         min_distance (float): start of the preferred band [m] of path cost.
         skip_visited (bool): drop frontiers already visited (see above).
+        visit_radius (float): [m] Regions whose centres are this near the quadrotor count as visited
+            too (needs ``view.pose``); 0: only the Region it stands in.
     """
 
-    PARAMS = [Param('min_distance', float, '[m] start of the preferred band of path cost', non_negative)]
+    PARAMS = [Param('min_distance', float, '[m] start of the preferred band of path cost', non_negative),
+              Param('visit_radius', float, '[m] frontier Regions whose centres come this near the quadrotor count '
+                    'as visited; 0: only the one it stands in (brake:=true: the arrival tolerance)', non_negative)]
 
     @classmethod
     def from_params(cls, params, rng, world):
-        return cls(min_distance=params['min_distance'])
+        return cls(min_distance=params['min_distance'], visit_radius=params['visit_radius'])
 
-    def __init__(self, min_distance=1.5, skip_visited=True):
+    def __init__(self, min_distance=1.5, skip_visited=True, visit_radius=0.0):
         self.min_distance = float(min_distance)
         self.skip_visited = bool(skip_visited)
+        self.visit_radius = float(visit_radius)
         self.visited = set()
+
+    def visit(self, view):
+        """Adds the Region the quadrotor stands in, and with visit_radius those whose centres are that
+        near its position, to the visited set."""
+        self.visited.add(tuple(int(v) for v in view.current))
+        if self.visit_radius > 0 and view.pose is not None:
+            p = np.asarray(view.pose[0], dtype=np.float64)
+            origin = np.asarray(view.origin, dtype=np.float64)
+            reach = int(math.ceil(self.visit_radius / view.res))
+            base = np.floor((p - origin) / view.res).astype(np.int64)
+            for d in itertools.product(range(-reach, reach + 1), repeat=3):
+                r = base + np.array(d)
+                if np.linalg.norm(origin + (r + 0.5) * view.res - p) <= self.visit_radius:
+                    self.visited.add(tuple(int(v) for v in r))
 
     def candidates(self, view):
         """(K,) flat indices of the reachable frontier Regions (not visited, with skip_visited)."""
-        self.visited.add(tuple(int(v) for v in view.current))
+        self.visit(view)
         mask = np.asarray(view.frontier, dtype=bool) & np.asarray(view.passable, dtype=bool)
         cand = _flat(view, mask)
         shape = view.costs.shape
@@ -286,10 +314,11 @@ class FrontierRandom(Frontier):
     @classmethod
     def from_params(cls, params, rng, world):
         return cls(rng, min_distance=params['min_distance'], sigma=params['sigma'], mode=params['mode'],
-                   p_random=params['p_random'])
+                   p_random=params['p_random'], visit_radius=params['visit_radius'])
 
-    def __init__(self, rng, min_distance=1.5, sigma=1.0, mode='gaussian', p_random=0.3, skip_visited=True):
-        super().__init__(min_distance, skip_visited)
+    def __init__(self, rng, min_distance=1.5, sigma=1.0, mode='gaussian', p_random=0.3, skip_visited=True,
+                 visit_radius=0.0):
+        super().__init__(min_distance, skip_visited, visit_radius)
         if mode not in self.MODES:
             raise ValueError('frontier_random mode %r: expected one of %s' % (mode, ', '.join(self.MODES)))
         if sigma < 0 or not 0 <= p_random <= 1:
@@ -307,7 +336,7 @@ class FrontierRandom(Frontier):
         if self.mode == 'seed_code':
             if self.rng.random() < self.p_random:
                 self.random_steps += 1
-                self.visited.add(tuple(int(v) for v in view.current))
+                self.visit(view)
                 return self.random_walk.choose(view)
             return super().choose(view)
         cand = self.candidates(view)

@@ -65,6 +65,28 @@ def test_frontier_skips_visited_frontiers_and_gives_up_when_only_those_are_left(
     assert f.choose(corridor(frontier_at=(2,), current=(5, 0, 0))) is None  # only a visited one: random walk
 
 
+def test_a_frontier_arrived_at_from_the_region_beside_it_is_visited_only_with_visit_radius():
+    # office/frontier_random/2 in miniature: 0.5 m Regions, frontiers at 1 (centre x = 0.75) and 9;
+    # from x = 2.25 the nearest is 1, and the quadrotor arrives at it within the 0.3 m arrival
+    # tolerance from x = 1.02, still in Region 2.
+    def at(x):
+        status = np.full((10, 1, 1), FREE, dtype=np.uint8)
+        frontier = np.zeros(status.shape, dtype=bool)
+        frontier[[1, 9]] = True
+        return nbv.make_view(status, frontier, status == FREE, (int(x // 0.5), 0, 0), np.zeros(3), 0.5,
+                             pose=(np.array([x, 0.25, 0.25]), 0.0))
+    paper = nbv.Frontier(min_distance=0.0)
+    near = nbv.Frontier(min_distance=0.0, visit_radius=0.3)
+    short = nbv.Frontier(min_distance=0.0, visit_radius=0.26)
+    noisy = nbv.FrontierRandom(np.random.default_rng(0), min_distance=0.0, sigma=0.0, visit_radius=0.3)
+    for f in (paper, near, short, noisy):
+        assert f.choose(at(2.25)) == (1, 0, 0)
+    assert paper.choose(at(1.02)) == (1, 0, 0) and (1, 0, 0) not in paper.visited   # back to it, for ever
+    assert near.choose(at(1.02)) == (9, 0, 0) and (1, 0, 0) in near.visited         # reached, so visited
+    assert noisy.choose(at(1.02)) == (9, 0, 0)
+    assert short.choose(at(1.02)) == (1, 0, 0)                                       # 0.27 m is beyond 0.26
+
+
 def test_random_walk_picks_only_reachable_free_regions_uniformly():
     view = room()
     walk = nbv.RandomWalk(np.random.default_rng(0))
