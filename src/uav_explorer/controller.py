@@ -159,8 +159,9 @@ class ReversalBrake:
     The rule: at the first command of a new path, if the quadrotor is faster than ``speed``, the
     command points more than 90 degrees away from its motion and an obstacle is near the way it
     stops (the caller says; see :func:`obstacle_ahead`), command zero velocity until it is slower
-    than ``release``; then the caller follows the path from its start (:func:`after_brake`). ``speed`` 0 turns the brake off. Far from obstacles a turn-back costs nothing and
-    the brake would only slow the exploration down: random walk turns back about once a second.
+    than ``release``; then the caller follows the path from its start (:func:`after_brake`).
+    ``speed`` 0 turns the brake off. Far from obstacles a turn-back costs nothing and the brake would
+    only slow the exploration down: random walk turns back about once a second.
 
     Args:
         speed (float): [m/s] brake above this speed; 0 never brakes.

@@ -61,22 +61,6 @@ def _logit(p):
     return math.log(p / (1.0 - p))
 
 
-def _chebyshev_dilation(mask, k):
-    """np.ndarray: bool, True within Chebyshev distance k (entries) of a True entry of mask
-    (separable: a running OR of 2k + 1 shifts per axis; nothing beyond the array)."""
-    out = mask.copy()
-    for axis in range(mask.ndim):
-        src = out.copy()
-        n = mask.shape[axis]
-        for shift in range(1, min(k, n - 1) + 1):
-            lo = [slice(None)] * mask.ndim
-            hi = [slice(None)] * mask.ndim
-            lo[axis], hi[axis] = slice(0, n - shift), slice(shift, n)
-            out[tuple(lo)] |= src[tuple(hi)]
-            out[tuple(hi)] |= src[tuple(lo)]
-    return out
-
-
 class OccupancyGrid:
     """Cells with occupancy, Regions with status, built from scans.
 
@@ -366,9 +350,11 @@ class OccupancyGrid:
             self._occ_pad = np.zeros((nx + pad_lo + pad_hi, ny, nz), dtype=bool)
         occ = self._occ_pad
         np.equal(self._state.reshape(nx, ny, nz), OCCUPIED, out=occ[pad_lo:pad_lo + nx])
-        if self.surface_reach:
-            grown = _chebyshev_dilation(occ[pad_lo:pad_lo + nx], self.surface_reach)
-            grown &= self._state.reshape(nx, ny, nz) == UNKNOWN
+        if self.surface_reach:  # a box step per Cell of reach: Chebyshev distance <= surface_reach
+            grown = occ[pad_lo:pad_lo + nx]
+            for _ in range(self.surface_reach):
+                grown = frontier_mod._dilate(grown, (0, 1, 2), diagonal=True)
+            grown = grown & (self._state.reshape(nx, ny, nz) == UNKNOWN)
             occ[pad_lo:pad_lo + nx] |= grown
         # x: the nearest occupied Cell along x for each (Region x, Cell y, Cell z), as a rank into
         # the sorted gaps; writing far ranks first lets near ones overwrite them.
