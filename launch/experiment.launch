@@ -5,7 +5,7 @@
   <arg name="world" default="single_target" doc="a name in config/worlds or a path to a world YAML"/>
   <arg name="strategy" default="frontier_random" doc="a registered strategy (the README's parameter table lists their blocks) or module:Class"/>
   <arg name="nbv_params" default="" doc="a YAML file of nbv_planner parameters loaded over config/nbv_planner.yaml (say a strategy's block); relative to where roslaunch was typed"/>
-  <arg name="brake" default="false" doc="the setting for cluttered worlds: the controller hovers before a turn-back near an obstacle (config/controller_brake.yaml) and Unknown Cells beside Occupied ones keep the planner away (config/occupancy_grid_brake.yaml); false: the paper's law, as docs/reproduction was recorded"/>
+  <arg name="brake" default="false" doc="the setting for cluttered worlds: the controller hovers before a turn-back near an obstacle (config/controller_brake.yaml), Unknown Cells beside Occupied ones keep the planner away (config/occupancy_grid_brake.yaml) and a frontier arrived at counts as visited (config/nbv_planner_brake.yaml); false: the paper's law, as docs/reproduction was recorded"/>
   <arg name="seed" default="0"/>
   <arg name="duration" default="570" doc="[s] of sim time"/>
   <arg name="out" default="results/trial" doc="the trial directory"/>

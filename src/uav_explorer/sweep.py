@@ -538,8 +538,9 @@ def parser():
     ap.add_argument('--timeout', type=float, default=None, help='[s] wall per trial (default 2 x duration + 600)')
     ap.add_argument('--record', action='store_true', help='record run.bag in every trial')
     ap.add_argument('--brake', action='store_true', help="trials with brake:=true, the setting for cluttered worlds: "
-                    "the controller hovers before a turn-back near an obstacle, and Unknown Cells beside "
-                    "Occupied ones keep the planner away (without it, the paper's law)")
+                    "the controller hovers before a turn-back near an obstacle, Unknown Cells beside "
+                    "Occupied ones keep the planner away, and a frontier arrived at counts as visited "
+                    "(without it, the paper's law)")
     ap.add_argument('--no-report', action='store_true', help='do not write the report at the end')
     return ap
 

@@ -50,6 +50,31 @@ PARAMS = Spec('experiment_monitor', [
 ])
 
 
+def cluttered_settings(get_param, strategy):
+    """The settings of ``brake:=true`` (cluttered worlds) this trial ran with, for summary.json.
+
+    Each is said only when on, so a summary of the paper's law (the default, as docs/reproduction was
+    recorded) has none of them: the controller's brake (``brake_speed``, with the ``brake_decel`` its
+    look-ahead assumed), occupancy_grid's ``surface_reach`` and the strategy's ``visit_radius``.
+
+    Args:
+        get_param: ``rospy.get_param`` (name, default), names relative to the monitor's namespace.
+        strategy (str): the trial's strategy: its block ``nbv_planner/<strategy>/`` is read.
+    """
+    said = {}
+    brake = get_param('controller/brake_speed', 0.0)
+    if brake:
+        said['brake_speed'] = brake
+        said['brake_decel'] = get_param('controller/brake_decel', 0.0)
+    reach = get_param('occupancy_grid/surface_reach', 0.0)
+    if reach:
+        said['surface_reach'] = reach
+    visit = get_param('nbv_planner/%s/visit_radius' % strategy, 0.0)
+    if visit:
+        said['visit_radius'] = visit
+    return said
+
+
 class ExperimentMonitor:
     """Writes the trial directory (summary.json, coverage.csv, map.bt, overview.png, reconstruction.ply,
     targets/<name>.ply) and stops the trial.
@@ -80,12 +105,7 @@ class ExperimentMonitor:
         self.end_ns = int(round(self.duration * 1e9))
         self.info = {'world': self.world.name, 'world_file': self.world.path, 'strategy': P['strategy'],
                      'seed': P['seed'], 'duration': self.duration, 'versions': versions()}
-        brake = rospy.get_param('controller/brake_speed', 0.0)  # said only when on: the paper's law is the default
-        if brake:
-            self.info['brake_speed'] = brake
-        reach = rospy.get_param('occupancy_grid/surface_reach', 0.0)  # the same: said only when on
-        if reach:
-            self.info['surface_reach'] = reach
+        self.info.update(cluttered_settings(rospy.get_param, P['strategy']))
         self.stall_timeout = P['stall_timeout']
         self.service_timeout = P['service_timeout']
         self.save_timeout = P['save_timeout']
