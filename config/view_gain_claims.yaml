@@ -26,6 +26,23 @@ claims:
     worlds: [office, warehouse, pillar_hall]
     a: view_gain
     against: [predefined, random_walk, frontier, frontier_random]
+  # The restatement the office needs: at 570 s no strategy reaches 90 % there (the best seed ends at
+  # 0.83; what is left is low on the floor-standing ducks, under the lowest candidate plane), so the
+  # claim above has no event in the office and cannot hold. 75 % is reached by most strategies' seeds.
+  - text: "view_gain reaches 75 % target recall sooner than every paper strategy (office)"
+    kind: best
+    metric: target_recall_10cm
+    time_to: 75
+    worlds: [office]
+    a: view_gain
+    against: [predefined, random_walk, frontier, frontier_random]
+  - text: "view_gain reaches 90 % target recall sooner than every paper strategy (warehouse, pillar_hall)"
+    kind: best
+    metric: target_recall_10cm
+    time_to: 90
+    worlds: [warehouse, pillar_hall]
+    a: view_gain
+    against: [predefined, random_walk, frontier, frontier_random]
   - text: "view_gain reaches 90 % target recall sooner than every paper strategy (paper rooms)"
     kind: best
     metric: target_recall_10cm

@@ -419,7 +419,7 @@ def test_the_shipped_view_gain_claims_hold_on_a_sweep_that_bears_them_out(tmp_pa
                                 {'target_recall_10cm': r, 'target_fscore_5cm': [0.9 * x for x in r]},
                                 mesh_coverage=0.5 if strategy == 'predefined' else 0.9 + 0.01 * seed)
     result = {c['claim']: c for c in report.claims(report.load_trials(str(tmp_path)), paper)}
-    assert len(result) == 10
+    assert len(result) == 12
     for text, c in result.items():
         if 'paper rooms' in text or 'open room' in text:
             assert c['holds'] is None and 'single_target/' in c['why'], text
