@@ -1,33 +1,21 @@
 """summary.json says which cluttered-world settings (brake:=true) a trial ran with, and a trial of the
 paper's law says none: its summary stays as docs/reproduction recorded it."""
-import yaml
-
 from uav_explorer import resources
+from uav_explorer.nodes import params_table
 from uav_explorer.nodes.experiment_monitor import cluttered_settings
+
+SPECS = {s.node: s for s in params_table.specs()}
 
 
 def server(brake):
     """The parameter server as experiment.launch fills it: each node's YAML under its name, with the
     *_brake.yaml overlays on top when ``brake`` (as mapping.launch and planning.launch load them)."""
-    tree = {}
+    flat = {}
     for node in ('controller', 'occupancy_grid', 'nbv_planner'):
-        files = [node + '.yaml'] + ([node + '_brake.yaml'] if brake else [])
-        block = tree.setdefault(node, {})
-        for f in files:
-            for key, value in (yaml.safe_load(open(resources.config(f))) or {}).items():
-                if isinstance(value, dict):
-                    block.setdefault(key, {}).update(value)
-                else:
-                    block[key] = value
-
-    def get_param(name, default):
-        node = tree
-        for part in name.split('/'):
-            if not isinstance(node, dict) or part not in node:
-                return default
-            node = node[part]
-        return node
-    return get_param
+        spec = SPECS[node]
+        for f in [spec.yaml_name] + ([node + '_brake.yaml'] if brake else []):
+            flat.update({node + '/' + k: v for k, v in spec.load_defaults(resources.config(f)).items()})
+    return lambda name, default: flat.get(name, default)
 
 
 def test_the_paper_law_says_nothing_so_its_summaries_keep_their_keys():
