@@ -84,7 +84,7 @@ run: setup
 sweep: setup
 	@$(ENV) rosrun uav_explorer sweep $(ARGS)
 
-BENCHES := sim_rtf mapping_grid octomap_insert replan trial bag sweep
+BENCHES := sim_rtf mapping_grid octomap_insert replan trial bag sweep cores
 bench: setup
 	@$(ENV) for b in $(BENCHES); do python $(TOP)/bench/$$b.py || exit 1; done
 
