@@ -27,6 +27,8 @@ import statistics
 import sys
 import time
 
+import numpy as np
+
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 from bench.machine import describe  # noqa: E402
 
@@ -39,7 +41,6 @@ def python_work(n):
 
 
 def small_numpy_work(n):
-    import numpy as np
     v = np.array([0.3, -0.2, 0.9])
     m = np.eye(3) * 1.01
     for _ in range(n):
@@ -49,7 +50,6 @@ def small_numpy_work(n):
 
 
 def streaming_work(n):
-    import numpy as np
     a = np.ones(8 * 1024 * 1024)            # 64 MiB: far beyond the caches
     b = np.empty_like(a)
     for _ in range(n):
@@ -85,19 +85,23 @@ KINDS = {'pure Python loop': (python_work, 2_000_000),
          'ping-pong of two processes': (ping_pong_work, 20_000)}
 
 
+def cpu_seconds():
+    """User + system CPU-seconds of this process and of its waited-for children (the ping-pong
+    partner)."""
+    ru, rc = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+    return ru.ru_utime + ru.ru_stime + rc.ru_utime + rc.ru_stime
+
+
 def child(kind, reps, start, out):
     fn, n = KINDS[kind]
     start.wait()
-    t0 = time.monotonic()
+    before = cpu_seconds()          # the work only, not the process's start
     fn(n * reps)
-    wall = time.monotonic() - t0
-    ru = resource.getrusage(resource.RUSAGE_SELF)
-    rc = resource.getrusage(resource.RUSAGE_CHILDREN)   # the ping-pong partner
-    out.put((ru.ru_utime + ru.ru_stime + rc.ru_utime + rc.ru_stime, wall))
+    out.put(cpu_seconds() - before)
 
 
 def run(kind, copies, reps):
-    """CPU-seconds and wall of each of `copies` processes started together."""
+    """CPU-seconds of each of `copies` processes started together."""
     ctx = multiprocessing.get_context('fork')
     start, out = ctx.Event(), ctx.Queue()
     procs = [ctx.Process(target=child, args=(kind, reps, start, out)) for _ in range(copies)]
@@ -113,7 +117,7 @@ def run(kind, copies, reps):
 
 def calibrate(kind, seconds):
     """How many units of the kind's work take about `seconds` of CPU alone."""
-    cpu, _ = run(kind, 1, 1)[0]
+    cpu = run(kind, 1, 1)[0]
     return max(1, int(round(seconds / max(cpu, 1e-3))))
 
 
@@ -127,8 +131,8 @@ def main():
         reps = calibrate(kind, a.seconds)
         alone, side = [], []
         for _ in range(a.repeats):
-            alone.append(run(kind, 1, reps)[0][0])
-            side.extend(c for c, _ in run(kind, 2, reps))
+            alone.extend(run(kind, 1, reps))
+            side.extend(run(kind, 2, reps))
         m1, m2 = statistics.median(alone), statistics.median(side)
         print('%-30s alone %.2f CPU-s, two side by side %.2f CPU-s each (median of %d and %d): ratio %.2f'
               % (kind, m1, m2, len(alone), len(side), m2 / m1))
