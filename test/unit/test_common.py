@@ -6,7 +6,6 @@ import pytest
 import rospy
 import tf2_ros
 from geometry_msgs.msg import TransformStamped
-from tf2_msgs.msg import TFMessage
 
 from uav_explorer.nodes import common
 
