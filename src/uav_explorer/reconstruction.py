@@ -81,20 +81,28 @@ def sample(mesh, density=DENSITY, seed=0):
     return np.asarray(points, dtype=np.float64)
 
 
-def scores(recon_points, truth_points, taus=TAUS):
+def scores(recon_points, truth_points, taus=TAUS, chamfer=True, truth_tree=None):
     """Precision, recall and F at each τ, and the chamfer distance, between two point samples.
+
+    Args:
+        chamfer (bool): also the chamfer distance, whose unbounded searches are half the cost; the
+            monitor's scores every 5 s leave it out (coverage.csv has no chamfer column).
+        truth_tree (scipy.spatial.cKDTree): the tree of `truth_points`, when the caller keeps one
+            (:meth:`Truth.tree`); the results are the same with a tree built here.
 
     Returns:
         dict: ``precision_5cm``, ``recall_5cm``, ``fscore_5cm`` (and ``_10cm``; keys named by τ in
-        cm), ``chamfer_m`` (None when either side is empty).
+        cm), ``chamfer_m`` (None when either side is empty; absent with ``chamfer=False``).
     """
     out = {}
     if len(recon_points) == 0 or len(truth_points) == 0:
         for tau in taus:
             out.update({'precision_%s' % _cm(tau): 0.0, 'recall_%s' % _cm(tau): 0.0, 'fscore_%s' % _cm(tau): 0.0})
-        out['chamfer_m'] = None
+        if chamfer:
+            out['chamfer_m'] = None
         return out
-    truth_tree, recon_tree = cKDTree(truth_points), cKDTree(recon_points)
+    truth_tree = cKDTree(truth_points) if truth_tree is None else truth_tree
+    recon_tree = cKDTree(recon_points)
     bound = max(taus) + 2 * scoring.EPS  # farther is inf: only "within tau" matters here
     d_rt = truth_tree.query(recon_points, distance_upper_bound=bound)[0]
     d_tr = recon_tree.query(truth_points, distance_upper_bound=bound)[0]
@@ -103,6 +111,8 @@ def scores(recon_points, truth_points, taus=TAUS):
         r = float(np.mean(d_tr <= tau + scoring.EPS))
         out.update({'precision_%s' % _cm(tau): p, 'recall_%s' % _cm(tau): r,
                     'fscore_%s' % _cm(tau): 2 * p * r / (p + r) if p + r > 0 else 0.0})
+    if not chamfer:
+        return out
     rng = np.random.default_rng(0)
     sub_r = recon_points[rng.permutation(len(recon_points))[:CHAMFER_SAMPLES]]
     sub_t = truth_points[rng.permutation(len(truth_points))[:CHAMFER_SAMPLES]]
@@ -133,10 +143,21 @@ class Truth:
             if s.target:
                 lo, hi = s.aabb()
                 self.targets[s.name] = (lo, hi, self.points[owner == i])
+        self._trees = {}
+
+    def tree(self, name):
+        """The k-d tree of target `name`'s samples, built at its first use and kept (the samples
+        never change, and the monitor scores every target every 5 s)."""
+        if name not in self._trees:
+            self._trees[name] = cKDTree(self.targets[name][2])
+        return self._trees[name]
 
 
-def score_targets(centers, res, truth, seed=0):
+def score_targets(centers, res, truth, seed=0, chamfer=True):
     """Per target, the scores of the mesh of the voxels near it (cheap: only its box is meshed).
+
+    Args:
+        chamfer (bool): with the chamfer distance (see :func:`scores`).
 
     Returns:
         dict: target name -> scores (see :func:`scores`).
@@ -146,7 +167,7 @@ def score_targets(centers, res, truth, seed=0):
     for name, (lo, hi, pts) in truth.targets.items():
         near = np.all((centers >= lo - CROP_MARGIN - res) & (centers <= hi + CROP_MARGIN + res), axis=1)
         mesh = crop(mesh_from_voxels(centers[near], res), lo, hi)
-        out[name] = scores(sample(mesh, truth.density, seed), pts)
+        out[name] = scores(sample(mesh, truth.density, seed), pts, chamfer=chamfer, truth_tree=truth.tree(name))
     return out
 
 

@@ -26,10 +26,10 @@ path for arbitrary points.
 """
 import itertools
 import logging
+import threading
 
 import numpy as np
 import octomap
-from scipy import sparse
 from scipy.spatial import cKDTree
 
 LOG = logging.getLogger(__name__)
@@ -222,10 +222,14 @@ class Scorer:
         lins = lins[order]
         first = np.r_[True, lins[1:] != lins[:-1]]
         self._near_keys = lins[first]  # every one of these voxels is near the surface
-        cols = np.empty(len(lins), np.int64)
-        cols[order] = np.cumsum(first) - 1
-        self._cover = sparse.csr_matrix((np.ones(len(rows), np.float32), (rows, cols)),
-                                        shape=(n, len(self._near_keys)))
+        # voxel j covers the samples _cover_rows[_cover_ptr[j]:_cover_ptr[j + 1]] (each pair once)
+        self._cover_rows = rows[order].astype(np.int32)
+        self._cover_ptr = np.r_[np.flatnonzero(first), len(lins)].astype(np.int64)
+        # the last map scored: which near voxels it had, and per sample how many of them cover it,
+        # so that the next map costs only the voxels that changed (maps change little in a second)
+        self._occupied = np.zeros(len(self._near_keys), bool)
+        self._count = np.zeros(n, np.int64)
+        self._lock = threading.RLock()  # the monitor scores from two threads
         self._extra_keys = np.zeros(0, np.int64)  # voxels off _near_keys, with their exact verdict
         self._extra_ok = np.zeros(0, bool)
 
@@ -311,18 +315,40 @@ class Scorer:
         return d <= self._tol
 
     def _grid_covered(self, centers):
-        """(covered (N,) bool, lin, inv, near): the grid path's coverage and the voxel keys."""
+        """(covered (N,) bool, lin, inv, near): the grid path's coverage and the voxel keys.
+
+        A sample is covered when at least one occupied voxel near it is; the count of those is kept
+        from the map before and updated by the near voxels that became occupied or free since, which
+        gives the same integers as counting afresh (any map may follow any other)."""
         lin, inv = np.unique(_linear(voxel_keys(centers, self.resolution)), return_inverse=True)
         pos = np.minimum(np.searchsorted(self._near_keys, lin), len(self._near_keys) - 1)
         near = self._near_keys[pos] == lin
-        occ = np.zeros(len(self._near_keys), np.float32)
-        occ[pos[near]] = 1.0
-        return (self._cover @ occ) > 0, lin, inv, near
+        occupied = np.zeros(len(self._near_keys), bool)
+        occupied[pos[near]] = True
+        with self._lock:
+            changed = occupied != self._occupied
+            n = len(self.samples)
+            self._count += np.bincount(self._covered_by(np.flatnonzero(changed & occupied)), minlength=n)
+            self._count -= np.bincount(self._covered_by(np.flatnonzero(changed & self._occupied)), minlength=n)
+            self._occupied = occupied
+            covered = self._count > 0
+        return covered, lin, inv, near
+
+    def _covered_by(self, cols):
+        """The samples covered by near voxels `cols` (with repeats, one per voxel)."""
+        starts = self._cover_ptr[cols]
+        lens = self._cover_ptr[cols + 1] - starts
+        total = int(lens.sum())
+        if not total:
+            return np.zeros(0, np.int32)
+        skip = np.repeat(starts - (np.cumsum(lens) - lens), lens)  # each run's start minus where it lands
+        return self._cover_rows[skip + np.arange(total)]
 
     def _grid_score(self, centers):
-        covered, lin, inv, near = self._grid_covered(centers)
-        accurate = near.copy()
-        accurate[~near] = self._extra(lin[~near])
+        with self._lock:  # _extra's memo is state too
+            covered, lin, inv, near = self._grid_covered(centers)
+            accurate = near.copy()
+            accurate[~near] = self._extra(lin[~near])
         return covered, accurate[inv.ravel()]
 
     def _extra(self, lin):

@@ -68,3 +68,20 @@ def test_targets_are_scored_on_their_own_box(single):
     s = R.score_targets(centers, res, truth)['duck']
     assert s['recall_10cm'] > 0.98 and s['precision_10cm'] > 0.9
     assert R.mean_over_targets({'a': s, 'b': s})['fscore_5cm'] == pytest.approx(s['fscore_5cm'])
+
+
+def test_the_monitors_periodic_scores_equal_the_full_ones_without_the_chamfer(single):
+    """coverage.csv's recall and F every 5 s come from score_targets(chamfer=False) with the target's
+    kept k-d tree: the same numbers, to the bit, as the full scores of the end of a trial."""
+    truth = R.Truth(single, density=400)
+    res = 0.05
+    pts = truth.targets['duck'][2]
+    half = pts[pts[:, 0] < np.median(pts[:, 0])]  # half the duck seen: scores well inside (0, 1)
+    centers = np.unique(np.floor(half / res), axis=0) * res + res / 2
+    full = R.score_targets(centers, res, R.Truth(single, density=400))['duck']
+    fast = R.score_targets(centers, res, truth, chamfer=False)['duck']
+    again = R.score_targets(centers, res, truth, chamfer=False)['duck']  # the kept tree, second use
+    assert 0.2 < full['recall_5cm'] < 0.8 and full['chamfer_m'] > 0
+    assert 'chamfer_m' not in fast
+    assert fast == again == {k: v for k, v in full.items() if k != 'chamfer_m'}
+    assert R.scores(np.zeros((0, 3)), pts, chamfer=False) == {k: 0.0 for k in fast}

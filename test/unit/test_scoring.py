@@ -175,6 +175,22 @@ def test_grid_and_kd_tree_paths_agree(scorer, kd_scorer):
     assert not scorer.covered(np.zeros((0, 3))).any()
 
 
+def test_a_sequence_of_maps_scores_as_each_map_alone(scorer, kd_scorer):
+    """The grid path keeps the last map's coverage and updates it by the voxels that changed: maps
+    that grow, lose voxels (cleared by later scans), come back empty or start over each score as
+    the KD-tree path scores them afresh."""
+    rng = np.random.default_rng(11)
+    full = voxelise(scorer.samples)
+    order = rng.permutation(len(full))
+    maps = [full[order[:n]] for n in (200, 2000, 9000)]
+    maps.append(np.delete(maps[-1], rng.choice(len(maps[-1]), 4000, replace=False), axis=0))  # freed
+    maps += [np.zeros((0, 3)), maps[1], full, full[order[len(full) // 2:]]]
+    for i, m in enumerate(maps):
+        assert scorer.score(m) == kd_scorer.score(m), 'map %d of the sequence' % i
+        np.testing.assert_array_equal(scorer.covered(m), kd_scorer.covered(m))
+    assert 0.0 < scorer.score(maps[3])['surface_completeness'] < scorer.score(maps[2])['surface_completeness']
+
+
 # --- OcTree extraction and files ------------------------------------------------------------------
 
 def test_occupied_centers_expands_pruned_leaves():

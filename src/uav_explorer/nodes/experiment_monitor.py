@@ -182,7 +182,8 @@ class ExperimentMonitor:
         recon = None
         if ns % RECON_PERIOD == 0 and self.truth.targets:
             from uav_explorer import reconstruction
-            mean = reconstruction.mean_over_targets(reconstruction.score_targets(centers, self.map_res, self.truth))
+            mean = reconstruction.mean_over_targets(
+                reconstruction.score_targets(centers, self.map_res, self.truth, chamfer=False))
             recon = {c: mean[k] for c, k in RECON_KEYS.items()}
         with self.lock:
             self.series['scores'].append((ns, s))
@@ -295,7 +296,8 @@ class ExperimentMonitor:
         files = [('reconstruction.ply', mesh)]
         for name, (lo, hi, pts) in self.truth.targets.items():
             part = reconstruction.crop(mesh, lo, hi)
-            out['targets'][name] = reconstruction.scores(reconstruction.sample(part, self.truth.density), pts)
+            out['targets'][name] = reconstruction.scores(reconstruction.sample(part, self.truth.density), pts,
+                                                         truth_tree=self.truth.tree(name))
             files.append((os.path.join('targets', name + '.ply'), part))
         try:
             for rel, m in files:
