@@ -13,5 +13,8 @@ brake_speed: 0.0             # [m/s] a plan that turns the quadrotor round above
 brake_release: 0.2           # [m/s] ... which ends below this speed (controller.ReversalBrake)
 brake_near: 0.3              # [m] ... and only near an Occupied Region of the plan's region_grid, measured
                              # from the way it stops (its velocity, |v|^2 / (2 brake_decel) long)
+brake_sideways: 0.0          # [m] ... or that turns it so sharply that its motion across the new way would
+                             # carry it more than this on (|v_perp|^2 / (2 brake_decel)); 0: reversals only
+                             # (controller_brake.yaml: 0.1)
 brake_decel: 2.0             # [m/s^2] about what the attitude loop reaches (controller.ReversalBrake)
 lockstep: true               # acknowledge control ticks on `processed` for the sim's back-pressure

@@ -156,24 +156,39 @@ class ReversalBrake:
     and its corner (0.354 m out) touched. Braking first keeps the overshoot on the old path, which
     was planned clear.
 
+    A sharp turn short of a reversal does the same sideways: on pillar_hall/predefined/3 at
+    t = 401.0 s, flying north-west at 1.23 m/s, a new plan turned the command 75 degrees, west; the
+    momentum across the new way, |v_perp|^2 / (2 decel) = 0.35 m, carried the frame that far north
+    before the turn was done, and its corner touched pillar_14. So ``sideways`` > 0 also brakes for a
+    new path whose turn would carry the quadrotor more than that across it.
+
     The rule: at the first command of a new path, if the quadrotor is faster than ``speed``, the
-    command points more than 90 degrees away from its motion and an obstacle is near the way it
-    stops (the caller says; see :func:`obstacle_ahead`), command zero velocity until it is slower
-    than ``release``; then the caller follows the path from its start (:func:`after_brake`).
-    ``speed`` 0 turns the brake off. Far from obstacles a turn-back costs nothing and the brake would
-    only slow the exploration down: random walk turns back about once a second.
+    command points more than 90 degrees away from its motion (or, with ``sideways``, the motion
+    across the command would carry it more than ``sideways`` on while it turns) and an obstacle is
+    near the way it stops (the caller says; see :func:`obstacle_ahead`), command zero velocity until
+    it is slower than ``release``; then the caller follows the path from its start
+    (:func:`after_brake`). ``speed`` 0 turns the brake off. Far from obstacles a turn-back costs
+    nothing and the brake would only slow the exploration down: random walk turns back about once a
+    second.
 
     Args:
         speed (float): [m/s] brake above this speed; 0 never brakes.
         release (float): [m/s] follow the path again below this speed; < speed.
+        sideways (float): [m] brake too when |v_perp|^2 / (2 decel) exceeds this; 0: reversals only.
+        decel (float): [m/s^2] > 0, the deceleration a turn reaches.
     """
 
-    def __init__(self, speed=0.8, release=0.2):
+    def __init__(self, speed=0.8, release=0.2, sideways=0.0, decel=2.0):
         if speed < 0 or release <= 0 or (speed > 0 and release >= speed):
             raise ValueError('ReversalBrake needs speed 0 (off) or speed > release > 0, got speed %r, '
                              'release %r' % (speed, release))
+        if sideways < 0 or decel <= 0:
+            raise ValueError('ReversalBrake needs sideways >= 0 and decel > 0, got sideways %r, decel %r'
+                             % (sideways, decel))
         self.speed = float(speed)
         self.release = float(release)
+        self.sideways = float(sideways)
+        self.decel = float(decel)
         self.armed = False
         self.braking = False
         self.brakes = 0
@@ -199,7 +214,7 @@ class ReversalBrake:
         speed = float(np.linalg.norm(v))
         if self.armed:
             self.armed = False
-            if (self.speed > 0 and speed > self.speed and float(np.dot(command, v)) < 0.0
+            if (self.speed > 0 and speed > self.speed and self.turns(command, v, speed)
                     and (near() if callable(near) else near)):
                 self.braking = True
                 self.brakes += 1
@@ -208,6 +223,22 @@ class ReversalBrake:
         if self.braking:
             return np.zeros(3), True
         return command, False
+
+
+    def turns(self, command, v, speed):
+        """Whether the command turns the motion v (of norm `speed`) round, or sharply enough to
+        carry the quadrotor more than ``sideways`` across the command while it turns."""
+        dot = float(np.dot(command, v))
+        if dot < 0.0:
+            return True
+        if self.sideways <= 0:
+            return False
+        c = np.asarray(command, dtype=np.float64)
+        norm = math.sqrt(float(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]))
+        if norm == 0.0:
+            return False
+        along = dot / norm
+        return max(speed * speed - along * along, 0.0) / (2.0 * self.decel) > self.sideways
 
 
 def obstacle_near(occupied, origin, res, position, distance):

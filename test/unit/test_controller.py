@@ -172,13 +172,46 @@ TURN_89 = dict(pillar=[3.0, 5.0], v0=[0.15, -1.42, 0.06],
                        [2.25, 5.75, 1.75]])
 
 
+#: pillar_hall/predefined/3 at t = 401.0 s (with the brake): flying north-west and up at 1.23 m/s
+#: 0.47 m beside pillar_14's face, a new plan turns the command 75 degrees, west along y = 6.25: not a
+#: reversal, but 0.35 m of momentum across the new way (1.19^2 / (2 * 2)).
+TURN_401 = dict(pillar=[7.0, 7.0], v0=[-0.48, 1.04, 0.45],
+                points=[[7.78, 6.34, 2.24], [7.75, 6.25, 2.25], [7.25, 6.25, 2.25], [6.75, 6.25, 2.25],
+                        [6.25, 6.25, 2.25], [6.25, 5.75, 2.25]])
+CORNER = 0.354  # a 0.5 x 0.5 m frame's corner from its centre
+
+
 @pytest.mark.parametrize('case', [TURN_133, TURN_89], ids=['t133', 't89'])
 def test_the_reversal_brake_keeps_the_frame_corner_off_the_pillar(case):
-    corner = 0.354  # a 0.5 x 0.5 m frame's corner from its centre
     off = controller.ReversalBrake(speed=0.0)
-    assert fly_new_plan(off, **case) < corner and off.brakes == 0        # the cut that touched
+    assert fly_new_plan(off, **case) < CORNER and off.brakes == 0        # the cut that touched
     on = controller.ReversalBrake(speed=0.8, release=0.2)
-    assert fly_new_plan(on, **case) > corner + 0.05 and on.brakes == 1
+    assert fly_new_plan(on, **case) > CORNER + 0.05 and on.brakes == 1
+    sideways = controller.ReversalBrake(speed=0.8, release=0.2, sideways=0.1)
+    assert fly_new_plan(sideways, **case) > CORNER + 0.05 and sideways.brakes == 1   # the same brake
+
+
+def test_a_sharp_turn_short_of_a_reversal_brakes_with_sideways():
+    reversals = controller.ReversalBrake(speed=0.8, release=0.2)
+    assert fly_new_plan(reversals, **TURN_401) < CORNER and reversals.brakes == 0   # 75 degrees: not braked
+    on = controller.ReversalBrake(speed=0.8, release=0.2, sideways=0.1)
+    assert fly_new_plan(on, **TURN_401) > CORNER + 0.05 and on.brakes == 1
+
+
+def test_sideways_brakes_by_the_motion_across_the_new_way():
+    v = np.array([1.2, 0.0, 0.0])
+    for degrees, brakes in ((10, False), (20, True), (75, True), (0, False)):
+        b = controller.ReversalBrake(speed=0.8, release=0.2, sideways=0.03)   # 0.03 m: 16.8 deg at 1.2 m/s
+        b.new_path()
+        a = math.radians(degrees)
+        assert b.filter(np.array([math.cos(a), math.sin(a), 0.0]), v)[1] == brakes, degrees
+    b = controller.ReversalBrake(speed=0.8, release=0.2, sideways=0.1)
+    b.new_path()
+    assert not b.filter(np.array([math.cos(1.3), math.sin(1.3), 0.0]), [0.7, 0, 0])[1]   # slow: never
+    b.new_path()
+    assert not b.filter(np.zeros(3), v)[1]                                    # no direction to turn to
+    with pytest.raises(ValueError, match='sideways'):
+        controller.ReversalBrake(speed=0.8, release=0.2, sideways=-0.1)
 
 
 def test_the_way_the_quadrotor_stops_is_what_the_brake_asks_about():

@@ -25,7 +25,8 @@ def test_the_paper_law_says_nothing_so_its_summaries_keep_their_keys():
 
 def test_brake_true_names_every_setting_it_changed_with_its_value():
     said = cluttered_settings(server(brake=True), 'frontier_random')
-    assert said == {'brake_speed': 0.8, 'brake_decel': 2.0, 'surface_reach': 0.2, 'visit_radius': 0.3}
+    assert said == {'brake_speed': 0.8, 'brake_decel': 2.0, 'brake_sideways': 0.1, 'surface_reach': 0.2,
+                    'visit_radius': 0.3}
 
 
 def test_a_strategy_without_visit_radius_is_not_said_to_have_one():

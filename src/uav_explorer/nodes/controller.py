@@ -33,6 +33,8 @@ PARAMS = Spec('controller', [
     Param('brake_release', float, '[m/s] the hover ends below this speed', positive),
     Param('brake_near', float, '[m] ... and only when an Occupied Region (region_grid of the plan\'s stamp) '
           'is this close to the way the quadrotor stops (controller.obstacle_ahead)', non_negative),
+    Param('brake_sideways', float, '[m] ... or that turns it sharply enough to carry it more than this '
+          'across the new way while it turns (|v_perp|^2 / (2 brake_decel)); 0: reversals only', non_negative),
     Param('brake_decel', float, '[m/s^2] the deceleration that way is worked out with: |v|^2 / (2 decel) long',
           positive),
     Param('lockstep', bool, "acknowledge on `processed` (false: the node runs free, as in replay)"),
@@ -75,7 +77,8 @@ class ControllerNode:
         self.follower = controller.PathFollower(v_max=P['v_max'], lookahead=P['lookahead'], gain=P['gain'],
                                                 goal_tolerance=P['goal_tolerance'])
         try:  # the PARAMS checks leave one case to ReversalBrake's: a release not below the speed
-            self.brake = controller.ReversalBrake(P['brake_speed'], P['brake_release'])
+            self.brake = controller.ReversalBrake(P['brake_speed'], P['brake_release'], P['brake_sideways'],
+                                                  P['brake_decel'])
         except ValueError:
             fatal('~brake_release: must be below ~brake_speed (%g m/s), got %g' % (P['brake_speed'],
                                                                                  P['brake_release']))

@@ -55,7 +55,8 @@ def cluttered_settings(get_param, strategy):
 
     Each is said only when on, so a summary of the paper's law (the default, as docs/reproduction was
     recorded) has none of them: the controller's brake (``brake_speed``, with the ``brake_decel`` its
-    look-ahead assumed), occupancy_grid's ``surface_reach`` and the strategy's ``visit_radius``.
+    look-ahead assumed and ``brake_sideways`` when set), occupancy_grid's ``surface_reach`` and the
+    strategy's ``visit_radius``.
 
     Args:
         get_param: ``rospy.get_param`` (name, default), names relative to the monitor's namespace.
@@ -66,6 +67,9 @@ def cluttered_settings(get_param, strategy):
     if brake:
         said['brake_speed'] = brake
         said['brake_decel'] = get_param('controller/brake_decel', 0.0)
+        sideways = get_param('controller/brake_sideways', 0.0)
+        if sideways:
+            said['brake_sideways'] = sideways
     reach = get_param('occupancy_grid/surface_reach', 0.0)
     if reach:
         said['surface_reach'] = reach
