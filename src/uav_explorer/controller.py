@@ -224,7 +224,6 @@ class ReversalBrake:
             return np.zeros(3), True
         return command, False
 
-
     def turns(self, command, v, speed):
         """Whether the command turns the motion v (of norm `speed`) round, or sharply enough to
         carry the quadrotor more than ``sideways`` across the command while it turns."""
