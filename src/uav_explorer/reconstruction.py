@@ -143,13 +143,12 @@ class Truth:
             if s.target:
                 lo, hi = s.aabb()
                 self.targets[s.name] = (lo, hi, self.points[owner == i])
-        self._trees = {}
+        # built here, once: the samples never change, the monitor scores every target every 5 s, and
+        # its map callback and finish() may ask at the same time (a lazy build could run twice)
+        self._trees = {name: cKDTree(pts) for name, (_lo, _hi, pts) in self.targets.items()}
 
     def tree(self, name):
-        """The k-d tree of target `name`'s samples, built at its first use and kept (the samples
-        never change, and the monitor scores every target every 5 s)."""
-        if name not in self._trees:
-            self._trees[name] = cKDTree(self.targets[name][2])
+        """The k-d tree of target `name`'s samples."""
         return self._trees[name]
 
 
