@@ -445,7 +445,9 @@ def claims(trials, paper, alpha=ALPHA):
         for time_to the difference of lower medians), ``diff_ci`` ((low, high) 95 % bootstrap; nan for
         time_to), ``paper_diff_pp`` (float or None), ``paper_in_ci`` (bool, or None when there is
         nothing to compare), ``p``, ``holds`` (bool, or None when not testable: a cell needed has < 2
-        usable trials) and ``why``.
+        usable trials), ``why`` and ``tests``: every comparison the verdict rests on (a ``best`` claim
+        has one per world and rival), each a dict of ``world``, ``b``, ``diff``, ``diff_ci``, ``p`` and
+        ``holds``; empty when not testable.
 
     Raises:
         ValueError: a claim of unknown kind, without the keys of its kind, or with a measure out of range.
@@ -474,7 +476,7 @@ def claims(trials, paper, alpha=ALPHA):
         r = {'claim': c.get('text', ''), 'kind': kind, 'metric': label, 'world': ', '.join(worlds),
              'a': c['a'], 'b': ', '.join(against), 'unit': _unit(m), 'diff': math.nan, 'diff_ci': (math.nan, math.nan),
              'paper_diff_pp': None if paper_diff is None else float(paper_diff), 'paper_in_ci': None,
-             'p': math.nan, 'holds': None, 'why': ''}
+             'p': math.nan, 'holds': None, 'why': '', 'tests': []}
         missing = [x for t in tests for x in t['missing']]
         if missing:
             r['why'] = 'not testable: ' + '; '.join(dict.fromkeys(missing))
@@ -483,7 +485,9 @@ def claims(trials, paper, alpha=ALPHA):
         worst = max(tests, key=lambda t: t['p'])
         closest = min(tests, key=lambda t: t['margin'])
         failing = [t for t in tests if not t['p'] < alpha]
-        r.update(diff=closest['diff'], diff_ci=closest['ci'], p=worst['p'], holds=not failing)
+        r.update(diff=closest['diff'], diff_ci=closest['ci'], p=worst['p'], holds=not failing,
+                 tests=[{'world': t['world'], 'b': t['b'], 'diff': t['diff'], 'diff_ci': t['ci'], 'p': t['p'],
+                         'holds': t['p'] < alpha} for t in tests])
         if r['paper_diff_pp'] is not None and not math.isnan(closest['ci'][0]):
             lo, hi = closest['ci']
             r['paper_in_ci'] = bool(lo <= r['paper_diff_pp'] <= hi)
@@ -582,6 +586,21 @@ def markdown(out_dir, trials, rows, claim_rows, others=()):
             _num(c['p'], '%.3g'), verdicts[c['holds']], c['why']))
     if not claim_rows:
         lines.append('| (no claims in the paper file) | | | | | | | | | | |')
+    several = [c for c in claim_rows if len(c['tests']) > 1]
+    if several:
+        lines += ['', '## Every comparison of the claims that make several', '',
+                  'A "best" claim holds when each of its one-sided tests does; the table above gives the '
+                  'closest one and the largest p. Here is each, in the claim\'s order (Δ and p as above).', '',
+                  '| claim | world | a | b | measured Δ (95 %% CI) | p | p < %g |' % ALPHA,
+                  '|---|---|---|---|---|---|---|']
+        for c in several:
+            unit = ' ' + c['unit'] if c['unit'] else ''
+            for t in c['tests']:
+                lo, hi = t['diff_ci']
+                measured = '%+.1f%s' % (t['diff'], unit) + ('' if math.isnan(lo) else ' [%+.1f, %+.1f]' % (lo, hi))
+                lines.append('| %s | %s | %s | %s | %s | %s | %s |' % (
+                    c['claim'], t['world'], c['a'], t['b'], measured, _num(t['p'], '%.3g'),
+                    'yes' if t['holds'] else 'no'))
     return '\n'.join(lines) + '\n'
 
 

@@ -440,6 +440,29 @@ def test_the_report_tests_the_claims_files_given_after_the_paper(tmp_path):
     assert 'frontier_random beats random_walk' in md           # the paper's claims are still there
 
 
+def test_each_comparison_of_a_best_claim_is_listed_with_its_own_difference_and_p(tmp_path):
+    """view_gain first against frontier (it is) and against itself-like random_walk (it is not)."""
+    recall_sweep(tmp_path)
+    claims_file = tmp_path / 'mine.yaml'
+    claims_file.write_text('claims:\n  - {text: "view_gain above at 10 s", kind: best, metric: target_recall_10cm, '
+                           'at: 10, worlds: [office], a: view_gain, against: [frontier, random_walk]}\n'
+                           '  - {text: "frontier above at 10 s", kind: best, metric: target_recall_10cm, '
+                           'at: 10, worlds: [office], a: frontier, against: [random_walk, view_gain]}\n')
+    (c, d) = report.claims(report.load_trials(str(tmp_path)), report.load_paper(str(claims_file)))
+    assert [(t['b'], t['holds']) for t in c['tests']] == [('frontier', True), ('random_walk', True)]
+    assert [(t['b'], t['holds']) for t in d['tests']] == [('random_walk', True), ('view_gain', False)]
+    assert d['holds'] is False and d['p'] == max(t['p'] for t in d['tests'])
+    assert c['tests'][0]['diff'] == pytest.approx(100 * (np.mean([0.95, 0.91, 0.96]) - np.mean([0.8, 0.8, 0.85])))
+    report.main([str(tmp_path), '--claims', str(claims_file)])
+    md = (tmp_path / 'table.md').read_text()
+    section = md.split('## Every comparison of the claims that make several')[1].split('\n\n')[2]
+    rows = section.splitlines()[2:]                          # under the header and its rule
+    assert [r.split(' | ')[1:4] + [r.split(' | ')[-1]] for r in rows] == [
+        ['office', 'view_gain', 'frontier', 'yes |'], ['office', 'view_gain', 'random_walk', 'yes |'],
+        ['office', 'frontier', 'random_walk', 'yes |'], ['office', 'frontier', 'view_gain', 'no |']]
+    assert '| frontier above at 10 s | office | frontier | view_gain | %+.1f pp' % d['tests'][1]['diff'] in md
+
+
 def test_the_report_reads_other_sweeps_beside_its_own_and_refuses_a_trial_in_both(tmp_path):
     mine, theirs = tmp_path / 'new_worlds', tmp_path / 'reproduction'
     sweep(mine, {('office', 'frontier'): [0.8, 0.82]})
