@@ -524,6 +524,15 @@ def _cell(row, metric):
     return '%s (paper %s)' % (value, _num(paper))
 
 
+def _measured(diff, ci, unit):
+    """A claim's measured difference with its unit and, when it has one, its 95 % interval."""
+    if math.isnan(diff):
+        return 'n/a'
+    unit = ' ' + unit if unit else ''
+    lo, hi = ci
+    return '%+.1f%s' % (diff, unit) + ('' if math.isnan(lo) else ' [%+.1f, %+.1f]' % (lo, hi))
+
+
 def _seed_text(seeds):
     if seeds and all(isinstance(s, int) for s in seeds) and seeds == list(range(seeds[0], seeds[-1] + 1)) \
             and len(seeds) > 2:
@@ -576,10 +585,7 @@ def markdown(out_dir, trials, rows, claim_rows, others=()):
               '|---|---|---|---|---|---|---|---|---|---|---|']
     verdicts = {True: 'holds', False: 'does not hold', None: 'not testable'}
     for c in claim_rows:
-        lo, hi = c['diff_ci']
-        unit = ' ' + c['unit'] if c['unit'] else ''
-        measured = ('n/a' if math.isnan(c['diff']) else '%+.1f%s' % (c['diff'], unit)
-                    + ('' if math.isnan(lo) else ' [%+.1f, %+.1f]' % (lo, hi)))
+        measured = _measured(c['diff'], c['diff_ci'], c['unit'])
         in_ci = {True: 'yes', False: 'no', None: 'n/a'}[c['paper_in_ci']]
         lines.append('| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |' % (
             c['claim'], c['metric'], c['world'], c['a'], c['b'], measured, _num(c['paper_diff_pp'], '%g'), in_ci,
@@ -594,13 +600,10 @@ def markdown(out_dir, trials, rows, claim_rows, others=()):
                   '| claim | world | a | b | measured Δ (95 %% CI) | p | p < %g |' % ALPHA,
                   '|---|---|---|---|---|---|---|']
         for c in several:
-            unit = ' ' + c['unit'] if c['unit'] else ''
             for t in c['tests']:
-                lo, hi = t['diff_ci']
-                measured = '%+.1f%s' % (t['diff'], unit) + ('' if math.isnan(lo) else ' [%+.1f, %+.1f]' % (lo, hi))
                 lines.append('| %s | %s | %s | %s | %s | %s | %s |' % (
-                    c['claim'], t['world'], c['a'], t['b'], measured, _num(t['p'], '%.3g'),
-                    'yes' if t['holds'] else 'no'))
+                    c['claim'], t['world'], c['a'], t['b'], _measured(t['diff'], t['diff_ci'], c['unit']),
+                    _num(t['p'], '%.3g'), 'yes' if t['holds'] else 'no'))
     return '\n'.join(lines) + '\n'
 
 

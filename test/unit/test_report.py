@@ -441,7 +441,7 @@ def test_the_report_tests_the_claims_files_given_after_the_paper(tmp_path):
 
 
 def test_each_comparison_of_a_best_claim_is_listed_with_its_own_difference_and_p(tmp_path):
-    """view_gain first against frontier (it is) and against itself-like random_walk (it is not)."""
+    """At 10 s view_gain is above both rivals; frontier is above random_walk but not view_gain."""
     recall_sweep(tmp_path)
     claims_file = tmp_path / 'mine.yaml'
     claims_file.write_text('claims:\n  - {text: "view_gain above at 10 s", kind: best, metric: target_recall_10cm, '
