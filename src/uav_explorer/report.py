@@ -484,10 +484,11 @@ def claims(trials, paper, alpha=ALPHA):
             continue
         worst = max(tests, key=lambda t: t['p'])
         closest = min(tests, key=lambda t: t['margin'])
-        failing = [t for t in tests if not t['p'] < alpha]
+        passed = [t['p'] < alpha for t in tests]
+        failing = [t for t, ok in zip(tests, passed) if not ok]
         r.update(diff=closest['diff'], diff_ci=closest['ci'], p=worst['p'], holds=not failing,
                  tests=[{'world': t['world'], 'b': t['b'], 'diff': t['diff'], 'diff_ci': t['ci'], 'p': t['p'],
-                         'holds': t['p'] < alpha} for t in tests])
+                         'holds': ok} for t, ok in zip(tests, passed)])
         if r['paper_diff_pp'] is not None and not math.isnan(closest['ci'][0]):
             lo, hi = closest['ci']
             r['paper_in_ci'] = bool(lo <= r['paper_diff_pp'] <= hi)
