@@ -1,11 +1,12 @@
 # experiment_monitor node. Loaded inside <node>; experiment.launch passes its args for out, overwrite,
-# duration, world, strategy and seed.
+# duration, world, strategy, seed and nbv_params.
 out: results/trial
 overwrite: false
 duration: 570.0              # [s] sim time (the paper's trials)
 world: single_target
 strategy: frontier_random
 seed: 0
+nbv_params: ''               # experiment.launch passes its nbv_params:= file, recorded in summary.json
 tol: 0.10                    # [m] scoring tolerance (DESIGN.md section 5)
 density: 400.0               # [1/m^2] samples on the true surfaces
 map_resolution: 0.05         # [m] octomap_server's resolution

@@ -16,6 +16,7 @@
   <arg name="real_time_factor" default="0"/>
   <!-- nodes run in ROS_HOME: a relative `out` means relative to where roslaunch was typed -->
   <arg name="out_dir" value="$(eval arg('out') if arg('out').startswith('/') else env('PWD') + '/' + arg('out'))"/>
+  <arg name="nbv_file" value="$(eval '' if not arg('nbv_params') else arg('nbv_params') if arg('nbv_params').startswith('/') else env('PWD') + '/' + arg('nbv_params'))"/>
 
   <include file="$(find uav_explorer)/launch/sim.launch">
     <arg name="world" value="$(arg world)"/>
@@ -36,7 +37,7 @@
     <arg name="strategy" value="$(arg strategy)"/>
     <arg name="seed" value="$(arg seed)"/>
     <arg name="brake" value="$(arg brake)"/>
-    <arg name="nbv_params" value="$(eval '' if not arg('nbv_params') else arg('nbv_params') if arg('nbv_params').startswith('/') else env('PWD') + '/' + arg('nbv_params'))"/>
+    <arg name="nbv_params" value="$(arg nbv_file)"/>
   </include>
 
   <node pkg="uav_explorer" type="experiment_monitor" name="experiment_monitor" required="true" output="screen">
@@ -45,6 +46,7 @@
     <param name="strategy" value="$(arg strategy)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="duration" value="$(arg duration)"/>
+    <param name="nbv_params" value="$(arg nbv_file)"/>
     <param name="out" value="$(arg out_dir)"/>
     <param name="overwrite" value="$(arg overwrite)"/>
   </node>

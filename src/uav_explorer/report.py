@@ -25,6 +25,7 @@ Run as ``python -m uav_explorer.report DIR [--paper FILE]``.
 import argparse
 import csv
 import io
+import json
 import logging
 import math
 import os
@@ -541,6 +542,30 @@ def _seed_text(seeds):
     return ', '.join(str(s) for s in seeds)
 
 
+def _variant_lines(trials):
+    """table.md's lines on parameter variants (a sweep's ``--nbv-params``, a summary's ``nbv_params``):
+    none when every trial ran nbv_planner's defaults."""
+    variants = {}
+    for t in trials:
+        if t.get('nbv_params'):
+            text = json.dumps(t['nbv_params'], sort_keys=True)
+            variants.setdefault(t['strategy'], {}).setdefault(text, []).append(t)
+    if not variants:
+        return []
+    lines = []
+    for strategy, by_text in variants.items():
+        for text, ts in by_text.items():
+            lines.append('Parameter variant: %d %s trials ran with nbv_params %s (the other trials: the '
+                         'defaults of config/nbv_planner.yaml).' % (len(ts), strategy, text))
+    mixed = sorted({(t['world'], t['strategy']) for t in trials
+                    if len({json.dumps(u.get('nbv_params'), sort_keys=True) for u in trials
+                            if (u['world'], u['strategy']) == (t['world'], t['strategy'])}) > 1})
+    if mixed:
+        lines.append('**Cells mix trials of different parameters (%s): their means and curves are not of one '
+                     'setting.**' % ', '.join('%s/%s' % c for c in mixed))
+    return lines
+
+
 def markdown(out_dir, trials, rows, claim_rows, others=()):
     """table.md text: per-metric tables, collisions and RTF, the claims, seeds and durations."""
     worlds = list(dict.fromkeys(r['world'] for r in rows))
@@ -563,6 +588,7 @@ def markdown(out_dir, trials, rows, claim_rows, others=()):
     if len(durations) > 1:
         lines.append('**The trials have differing durations (%s): means and curves mix trials of '
                      'different lengths.**' % dur_text)
+    lines += _variant_lines(trials)
     lines += ['', 'Cells: mean ± 95 % CI half-width (Student t over the ok seeds) [%]; failed trials are '
               'excluded. "paper": Table II of "Autonomous 3D Reconstruction with UAVs" (n/a: not available).']
     for metric in TABLE_METRICS:

@@ -101,6 +101,8 @@ def check_args(a):
         tempfile.NamedTemporaryFile(dir=a.out, prefix='.probe-').close()
     except OSError as e:
         raise SweepError('--out %s is not a writable directory: %s' % (a.out, e.strerror or e))
+    if a.nbv_params:
+        a.nbv_text, a.nbv_tree = read_nbv_params(a.nbv_params, a.worlds, a.strategies)
     settings = settings_of(a)
     recorded = trial_dir.read_json(os.path.join(a.out, 'sweep.json'))
     if recorded is not None and recorded.get('settings') != settings:
@@ -114,11 +116,63 @@ def check_args(a):
                                  % (a.out, s.get('duration'), root, a.duration))
 
 
+#: nbv_planner parameters the sweep sets per trial (experiment.launch's args), not a --nbv-params file
+PER_TRIAL = ('strategy', 'seed', 'world')
+
+
+def read_nbv_params(path, worlds, strategies):
+    """The text and the mapping of ``--nbv-params FILE``, checked before anything runs as nbv_planner
+    would check them in every trial: each key a parameter of nbv_planner (its own or a strategy's block),
+    each value of its kind and in range, and each of the sweep's strategies built with it in each of
+    its worlds (a height band outside a world is refused here, not in the trial).
+
+    Raises:
+        SweepError: naming the file and the key.
+    """
+    import numpy as np
+    from uav_explorer.nodes.nbv_planner import PARAMS
+    from uav_explorer.params import ParamError
+    where = '--nbv-params %s' % path
+    try:
+        with open(path) as f:
+            text = f.read()
+    except OSError as e:
+        raise SweepError('%s: cannot be read (%s)' % (where, e.strerror or e))
+    try:
+        tree = yaml.safe_load(text)
+    except yaml.YAMLError as e:
+        raise SweepError('%s: not YAML: %s' % (where, ' '.join(str(e).split())))
+    try:
+        flat = PARAMS.flatten(tree if tree is not None else [], path)
+        unknown = PARAMS.unknown(flat)
+        if unknown:
+            raise ParamError('%s is not a parameter of nbv_planner' % ', '.join('~' + n for n in unknown))
+        fixed = sorted(set(flat) & set(PER_TRIAL))
+        if fixed:
+            raise ParamError('~%s is set per trial by the sweep (--worlds, --strategies, seeds), not here'
+                             % ', '.join(fixed))
+        for name, value in flat.items():
+            PARAMS.by_name[name].convert(value)
+    except ParamError as e:
+        raise SweepError('%s: %s' % (where, str(e)[len(path) + 2:] if str(e).startswith(path + ': ') else e))
+    for s in strategies:
+        cls = registry.get(s)
+        block = tree.get(registry.block_name(cls)) or {}
+        for w in worlds:
+            try:
+                registry.from_config(s, np.random.default_rng(0), load_world(w), **block)
+            except (ParamError, ValueError) as e:
+                raise SweepError('%s: %s in world %s: %s' % (where, s, world_key(w), e))
+    return text, tree
+
+
 def settings_of(a):
     """The settings that make two trials of the same world, strategy and seed comparable (sweep.json)."""
     settings = {'duration': float(a.duration), 'record': bool(a.record)}
     if a.brake:  # only when set, so a sweep made before the option resumes with its settings
         settings['brake'] = True
+    if getattr(a, 'nbv_params', None):  # the parameters themselves: the file may change or move
+        settings['nbv_params'] = a.nbv_tree
     return settings
 
 
@@ -187,7 +241,8 @@ class Trial:
 
     def spec(self):
         return {'name': self.name, 'world': self.world, 'strategy': self.strategy, 'seed': self.seed,
-                'duration': float(self.a.duration), 'record': bool(self.a.record), 'brake': bool(self.a.brake)}
+                'duration': float(self.a.duration), 'record': bool(self.a.record), 'brake': bool(self.a.brake),
+                'nbv_params': getattr(self.a, 'nbv_text', None)}
 
     def write_result(self, tar):
         """Writes what a worker sent back (the bytes of a tar of ``trial/`` and ``logs/``): the
@@ -350,6 +405,9 @@ def run(a, stream=None):
                  '%d to run, %d at a time on %s, into %s\n'
                  % (len(trials), len(a.worlds), len(a.strategies), a.seeds, a.duration, skipped, len(todo),
                     slots, cluster.where if cluster else 'no cluster (nothing to run)', a.out))
+    if a.nbv_params:
+        stream.write('sweep: nbv_planner parameters of every trial from %s: %s\n'
+                     % (a.nbv_params, json.dumps(a.nbv_tree, sort_keys=True)))
     progress = Progress(len(trials), stream)
     done, failed, walls, failures = skipped, 0, [], []
     interrupted, stopped = [], []
@@ -541,6 +599,10 @@ def parser():
                     "the controller hovers before a turn-back near an obstacle, Unknown Cells beside "
                     "Occupied ones keep the planner away, and a frontier arrived at counts as visited "
                     "(without it, the paper's law)")
+    ap.add_argument('--nbv-params', metavar='FILE',
+                    help="a YAML file of nbv_planner parameters loaded over config/nbv_planner.yaml in every "
+                    "trial (experiment.launch nbv_params:=, say a strategy's block): a study of a parameter "
+                    "variant; checked before anything runs, and kept in sweep.json")
     ap.add_argument('--no-report', action='store_true', help='do not write the report at the end')
     return ap
 

@@ -89,20 +89,24 @@ def trial_environ(environ):
     return env
 
 
-def launch_args(spec, out):
+def launch_args(spec, out, nbv_file=None):
     """The trial command's name:=value arguments for a trial spec (dict: world, strategy, seed,
-    duration, record, brake)."""
-    return ['world:=' + spec['world'], 'strategy:=' + spec['strategy'], 'seed:=%d' % spec['seed'],
+    duration, record, brake, nbv_params), with ``nbv_file`` the file its nbv_params text was written to."""
+    args = ['world:=' + spec['world'], 'strategy:=' + spec['strategy'], 'seed:=%d' % spec['seed'],
             'duration:=%g' % spec['duration'], 'out:=' + out, 'overwrite:=true',
             'record:=%s' % ('true' if spec.get('record') else 'false'),
             'brake:=%s' % ('true' if spec.get('brake') else 'false')]
+    if spec.get('nbv_params'):
+        args.append('nbv_params:=' + nbv_file)
+    return args
 
 
 def run_trial(spec, version, abort=None, timeout=None, topic=None, work_root=None):
     """Runs one trial on this worker; returns what the sweep writes.
 
     Args:
-        spec (dict): world, strategy, seed, duration, record, name.
+        spec (dict): world, strategy, seed, duration, record, brake, nbv_params (the YAML's text or
+            None), name.
         version (str): the sweep's package_version(); a different one here refuses the trial.
         abort (str or None): the name of the sweep's distributed.Event; set means stop now.
         timeout (float or None): [s] wall time after which the trial is stopped and failed.
@@ -136,12 +140,17 @@ def run_trial(spec, version, abort=None, timeout=None, topic=None, work_root=Non
     try:
         out, logs = os.path.join(work, 'trial'), os.path.join(work, 'logs')
         os.makedirs(logs)
+        nbv_file = None
+        if spec.get('nbv_params'):  # the text travels with the task: workers need not share a filesystem
+            nbv_file = os.path.join(work, 'nbv_params.yaml')
+            with open(nbv_file, 'w') as f:
+                f.write(spec['nbv_params'])
         mark = '%s:%d:%s' % (socket.gethostname(), os.getpid(), os.path.basename(work))
         env = dict(trial_environ(os.environ), ROS_HOME=logs, ROS_LOG_DIR=os.path.join(logs, 'log'))
         env[trial_run.MARK] = mark
         cmd = [sys.executable, '-m', 'uav_explorer.trial_run', '--port', '0', '--die-with-parent',
                '--orphan-cleanup', work] \
-            + launch_args(spec, out)
+            + launch_args(spec, out, nbv_file)
         with open(os.path.join(logs, 'trial.log'), 'wb') as log:
             proc = subprocess.Popen(cmd, cwd=work, env=env, stdout=log, stderr=subprocess.STDOUT,
                                     stdin=subprocess.DEVNULL, start_new_session=True)

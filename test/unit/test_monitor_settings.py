@@ -2,7 +2,9 @@
 paper's law says none: its summary stays as docs/reproduction recorded it."""
 from uav_explorer import resources
 from uav_explorer.nodes import params_table
-from uav_explorer.nodes.experiment_monitor import cluttered_settings
+import pytest
+
+from uav_explorer.nodes.experiment_monitor import cluttered_settings, variant_settings
 
 SPECS = {s.node: s for s in params_table.specs()}
 
@@ -34,3 +36,19 @@ def test_a_strategy_without_visit_radius_is_not_said_to_have_one():
         said = cluttered_settings(server(brake=True), strategy)
         assert 'visit_radius' not in said
         assert said['surface_reach'] == 0.2
+
+
+def test_a_trial_with_nbv_params_says_them_and_one_without_says_nothing(tmp_path):
+    assert variant_settings('') == {}
+    variant = tmp_path / 'low.yaml'
+    variant.write_text('view_gain:\n  heights: [0.5, 1.0, 2.0]   # [m]\n')
+    assert variant_settings(str(variant)) == {'nbv_params': {'view_gain': {'heights': [0.5, 1.0, 2.0]}}}
+
+
+@pytest.mark.parametrize('text', [None, '- 0.5\n', 'view_gain: [\n'])
+def test_an_nbv_params_file_that_is_not_a_mapping_is_named(tmp_path, text):
+    variant = tmp_path / 'low.yaml'
+    if text is not None:
+        variant.write_text(text)
+    with pytest.raises(ValueError, match='~nbv_params: .*low.yaml'):
+        variant_settings(str(variant))

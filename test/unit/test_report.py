@@ -181,6 +181,25 @@ def test_differing_durations_are_reported(tmp_path):
     assert 'differing durations (300 s, 570 s)' in md
 
 
+def test_a_parameter_variant_is_named_and_a_cell_mixing_it_with_the_defaults_is_flagged(tmp_path):
+    low = {'view_gain': {'heights': [0.5, 1.0]}}
+    add_trial(tmp_path, 'single_target', 'frontier', 0, mesh_coverage=0.9)
+    add_trial(tmp_path, 'single_target', 'view_gain', 0, mesh_coverage=0.9, nbv_params=low)
+    add_trial(tmp_path, 'single_target', 'view_gain', 1, mesh_coverage=0.8, nbv_params=low)
+    report.write_report(str(tmp_path))
+    md = (tmp_path / 'table.md').read_text()
+    assert ('Parameter variant: 2 view_gain trials ran with nbv_params {"view_gain": {"heights": [0.5, 1.0]}}'
+            in md)
+    assert 'mix trials of different parameters' not in md
+    add_trial(tmp_path, 'single_target', 'view_gain', 2, mesh_coverage=0.7)
+    report.write_report(str(tmp_path))
+    assert 'Cells mix trials of different parameters (single_target/view_gain)' in (tmp_path / 'table.md').read_text()
+    plain = tmp_path / 'plain'
+    add_trial(plain, 'single_target', 'frontier', 0, mesh_coverage=0.9)
+    report.write_report(str(plain))
+    assert 'Parameter variant' not in (plain / 'table.md').read_text()
+
+
 def test_paper_file_has_null_cells_and_the_three_claims():
     paper = report.load_paper()
     cells = paper['table2']['mesh_coverage']

@@ -38,6 +38,8 @@ FAKE = textwrap.dedent('''\
     s = {'status': 'ok', 'reason': '', 'world': args['world'], 'strategy': args['strategy'],
          'seed': int(args['seed']), 'duration': float(args['duration']), 'mesh_coverage': 0.5,
          'target_completeness': 0.5, 'surface_completeness': 0.5, 'collisions': 0, 'rtf': 2.0}
+    if args.get('nbv_params'):
+        s['nbv_text'] = open(args['nbv_params']).read()   # what the trial was given to load
     with open(os.path.join(out, 'summary.json'), 'w') as f:
         json.dump(s, f)
 ''') % sys.executable
@@ -138,6 +140,56 @@ def test_brake_reaches_every_trial_and_is_a_setting_of_the_sweep(fake):
     assert sweep.run(args(braked, '--brake')) == 0
     assert {line.split()[-1] for line in calls(fake)[4:]} == {'brake=true'}
     assert json.load(open(braked / 'sweep.json'))['settings']['brake'] is True
+
+
+VARIANT = 'frontier:\n  visit_radius: 0.3   # [m]\n'
+
+
+def test_nbv_params_reach_every_trial_and_are_a_setting_of_the_sweep(fake, capsys):
+    variant = fake / 'variant.yaml'
+    variant.write_text(VARIANT)
+    out = fake / 'out'
+    assert sweep.run(args(out, '--nbv-params', str(variant))) == 0
+    assert 'parameters of every trial from %s: {"frontier": {"visit_radius": 0.3}}' % variant \
+        in capsys.readouterr().out
+    for w, s, seed in sweep.plan(['single_target'], ['random_walk', 'frontier'], 2):
+        assert json.load(open(out / w / s / str(seed) / 'summary.json'))['nbv_text'] == VARIANT
+    assert json.load(open(out / 'sweep.json'))['settings']['nbv_params'] == {'frontier': {'visit_radius': 0.3}}
+    with pytest.raises(sweep.SweepError, match='other settings'):
+        sweep.run(args(out))                                # the defaults are not mixed into it
+    variant.write_text(VARIANT.replace('0.3', '0.5'))
+    with pytest.raises(sweep.SweepError, match='other settings'):
+        sweep.run(args(out, '--nbv-params', str(variant)))   # nor the same file changed
+    assert len(calls(fake)) == 4
+    plain = fake / 'plain'
+    assert sweep.run(args(plain)) == 0
+    assert 'nbv_params' not in json.load(open(plain / 'sweep.json'))['settings']
+    assert 'nbv_text' not in json.load(open(plain / 'single_target' / 'frontier' / '0' / 'summary.json'))
+
+
+@pytest.mark.parametrize('text, strategies, expect', [
+    (None, ['frontier'], 'cannot be read'),
+    ('view_gain: [1, 2\n', ['frontier'], 'not YAML'),
+    ('- view_gain\n', ['frontier'], 'expected a mapping'),
+    ('', ['frontier'], 'expected a mapping'),
+    ('view_gain:\n  lamda: 0.1\n', ['frontier'], '~view_gain/lamda is not a parameter of nbv_planner'),
+    ('view_gain:\n  lam: -0.25\n', ['frontier'], '~view_gain/lam: must be >= 0'),
+    ('view_gain:\n  yaws: 0\n', ['view_gain'], '~view_gain/yaws'),
+    ('seed: 3\n', ['frontier'], '~seed is set per trial'),
+    ('view_gain:\n  heights: [0.5, 7.0]\n', ['view_gain'], 'view_gain in world single_target: ~view_gain/heights: 7 m'),
+])
+def test_bad_nbv_params_are_refused_naming_the_file_and_key(fake, text, strategies, expect):
+    variant = fake / 'variant.yaml'
+    if text is not None:
+        variant.write_text(text)
+    a = args(fake / 'out', '--nbv-params', str(variant))
+    a.strategies = strategies
+    with pytest.raises(sweep.SweepError) as e:
+        sweep.run(a)
+    assert str(e.value).startswith('--nbv-params %s: ' % variant)
+    assert expect in str(e.value)
+    assert calls(fake) == []
+    assert not (fake / 'out' / 'sweep.json').exists()
 
 
 def test_a_failed_trial_is_retried_once(fake, monkeypatch):

@@ -37,6 +37,8 @@ PARAMS = Spec('experiment_monitor', [
     Param('world', str, 'a world name or path: scored against, recorded in the summary'),
     Param('strategy', str, 'recorded in the summary'),
     Param('seed', int, 'recorded in the summary', non_negative),
+    Param('nbv_params', str, "the YAML file loaded over nbv_planner's defaults ('': none): its parameters are "
+          'recorded in the summary'),
     Param('tol', float, '[m] scoring tolerance (DESIGN.md section 5)', positive),
     Param('density', float, '[1/m^2] samples on the true surfaces', positive),
     Param('map_resolution', float, "[m] octomap_server's voxel edge (the grid of the map's centres)", positive),
@@ -79,6 +81,26 @@ def cluttered_settings(get_param, strategy):
     return said
 
 
+def variant_settings(path):
+    """The nbv_planner parameters of an ``nbv_params:=`` file, for summary.json: ``{'nbv_params':
+    {...}}``, or ``{}`` without one (so a summary of the defaults keeps its keys).
+
+    Raises:
+        ValueError: the file cannot be read or is not a YAML mapping (naming it).
+    """
+    if not path:
+        return {}
+    import yaml
+    try:
+        with open(path) as f:
+            tree = yaml.safe_load(f)
+    except (OSError, yaml.YAMLError) as e:
+        raise ValueError('~nbv_params: cannot read %s: %s' % (path, ' '.join(str(e).split())))
+    if not isinstance(tree, dict):
+        raise ValueError('~nbv_params: %s is not a mapping of parameters' % path)
+    return {'nbv_params': tree}
+
+
 class ExperimentMonitor:
     """Writes the trial directory (summary.json, coverage.csv, map.bt, overview.png, reconstruction.ply,
     targets/<name>.ply) and stops the trial.
@@ -110,6 +132,10 @@ class ExperimentMonitor:
         self.info = {'world': self.world.name, 'world_file': self.world.path, 'strategy': P['strategy'],
                      'seed': P['seed'], 'duration': self.duration, 'versions': versions()}
         self.info.update(cluttered_settings(rospy.get_param, P['strategy']))
+        try:
+            self.info.update(variant_settings(P['nbv_params']))
+        except ValueError as e:
+            fatal(str(e))
         self.stall_timeout = P['stall_timeout']
         self.service_timeout = P['service_timeout']
         self.save_timeout = P['save_timeout']
