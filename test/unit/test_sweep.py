@@ -11,6 +11,7 @@ import time
 import pytest
 
 from uav_explorer import sweep
+from uav_explorer.world import load_world
 
 FAKE = textwrap.dedent('''\
     #!%s
@@ -402,3 +403,18 @@ def test_a_full_disk_stops_the_sweep_cleanly(fake, tmp_path):
         assert len(calls(fake)) <= 2   # it stopped instead of running every trial into a full disk
     finally:
         subprocess.run(['umount', '-l', str(disk)])
+
+
+def test_the_low_plane_variant_is_the_default_planes_and_one_at_half_a_metre():
+    """config/variants/view_gain_low_plane.yaml, the study of view_gain's height band in the paper rooms,
+    is a valid --nbv-params there and changes only what it says: a 0.5 m plane below the default ones."""
+    from uav_explorer import resources
+    from uav_explorer.view_gain import ViewGain
+    path = resources.config('variants/view_gain_low_plane.yaml')
+    rooms = ['single_target', 'multiple_targets']
+    _text, tree = sweep.read_nbv_params(path, rooms, ['view_gain'])
+    assert set(tree) == {'view_gain'} and set(tree['view_gain']) == {'heights'}
+    for name in rooms:
+        w = load_world(name)
+        default = ViewGain.world_heights(float(w.bounds_min[2]), float(w.bounds_max[2]))
+        assert tree['view_gain']['heights'] == [0.5] + default
