@@ -405,16 +405,20 @@ def test_a_full_disk_stops_the_sweep_cleanly(fake, tmp_path):
         subprocess.run(['umount', '-l', str(disk)])
 
 
-def test_the_low_plane_variant_is_the_default_planes_and_one_at_half_a_metre():
-    """config/variants/view_gain_low_plane.yaml, the study of view_gain's height band in the paper rooms,
-    is a valid --nbv-params there and changes only what it says: a 0.5 m plane below the default ones."""
+@pytest.mark.parametrize('high', [4, 5])
+def test_a_low_plane_variant_is_the_default_planes_and_one_at_half_a_metre(high):
+    """config/variants/view_gain_low_plane_<H>m.yaml, the studies of view_gain's height band, is a valid
+    --nbv-params in every world H m high and changes only what it says: a 0.5 m plane below the
+    default ones."""
     from uav_explorer import resources
     from uav_explorer.view_gain import ViewGain
-    path = resources.config('variants/view_gain_low_plane.yaml')
-    rooms = ['single_target', 'multiple_targets']
-    _text, tree = sweep.read_nbv_params(path, rooms, ['view_gain'])
+    from uav_explorer.world import world_names
+    path = resources.config('variants/view_gain_low_plane_%dm.yaml' % high)
+    worlds = [load_world(n) for n in world_names()]
+    worlds = [w for w in worlds if float(w.bounds_max[2] - w.bounds_min[2]) == high]
+    assert worlds
+    _text, tree = sweep.read_nbv_params(path, [w.path for w in worlds], ['view_gain'])
     assert set(tree) == {'view_gain'} and set(tree['view_gain']) == {'heights'}
-    for name in rooms:
-        w = load_world(name)
+    for w in worlds:
         default = ViewGain.world_heights(float(w.bounds_min[2]), float(w.bounds_max[2]))
-        assert tree['view_gain']['heights'] == [0.5] + default
+        assert tree['view_gain']['heights'] == [0.5] + default, w.name
