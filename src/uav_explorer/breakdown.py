@@ -7,12 +7,16 @@ centre, 0° facing +x, 90° facing +y). It is how we found that all autonomous s
 same ceiling on single_target (the misses all lie below 0.19 m, under the duck's body) and that
 frontier exploration sees the duck's far side last.
 
-    python -m uav_explorer.breakdown TRIAL_DIR [--world NAME] [--z-step 0.2] [--sectors 8] [--json]
+    python -m uav_explorer.breakdown TRIAL_DIR [TRIAL_DIR ...] [--world NAME] [--z-step 0.2]
+                                     [--sectors 8] [--json] [--plot FILE.png]
 
 TRIAL_DIR is a trial directory (its ``map.bt`` is scored, its ``summary.json`` names the world) or a
-``.bt``/``.ot`` file with ``--world``. Exit status 2 on bad input, with the reason.
+``.bt``/``.ot`` file with ``--world``. Several maps of one world are broken down in turn, and
+``--plot`` draws them side by side: the target samples covered per height band and per side, a line
+per map. Exit status 2 on bad input, with the reason; nothing is written then.
 """
 import argparse
+import io
 import json
 import os
 import sys
@@ -126,13 +130,57 @@ def _band_lines(rows, edges_fmt):
             for lo, hi, n, f in rows]
 
 
+def label(path):
+    """A map's name in a figure: ``strategy/seed at T s`` from its trial's summary.json, else the path."""
+    folder = path if os.path.isdir(path) else os.path.dirname(path)
+    s = trial.read_summary(folder) if os.path.isfile(os.path.join(folder, 'summary.json')) else None
+    if s and s.get('strategy') is not None and s.get('seed') is not None:
+        text = '%s/%s' % (s['strategy'], s['seed'])
+        return text + (' at %g s' % float(s['duration']) if s.get('duration') is not None else '')
+    return os.path.normpath(path)
+
+
+def plot(results, labels, world_name, path):
+    """Writes a PNG of the target breakdowns of several maps of one world (atomically): covered
+    fraction per height band (left) and per side (right), a line per map."""
+    import matplotlib
+    matplotlib.use('Agg')  # headless; must precede the pyplot import
+    import matplotlib.pyplot as plt
+    fig, (ax_h, ax_s) = plt.subplots(1, 2, figsize=(10, 4.2), gridspec_kw={'width_ratios': [1, 1.3]})
+    try:
+        for result, name in zip(results, labels):
+            h = [(0.5 * (lo + hi), 100 * f) for lo, hi, _n, f in result['target_height'] if f is not None]
+            a = [(0.5 * (lo + hi), 100 * f) for lo, hi, _n, f in result['target_side'] if f is not None]
+            line, = ax_h.plot([c for _z, c in h], [z for z, _c in h], marker='o', label=name)
+            ax_s.plot([x for x, _c in a], [c for _x, c in a], marker='o', color=line.get_color(), label=name)
+        rows = results[0]['target_height']
+        ax_h.set_yticks([lo for lo, _hi, _n, _f in rows] + [rows[-1][1]])
+        ax_h.set(xlabel='target samples covered [%]', ylabel='height of the sample [m]', xlim=(0, 102),
+                 title='by height band')
+        ax_s.set(xlabel='side: azimuth about the target centre [deg] (0: facing +x)',
+                 ylabel='target samples covered [%]', ylim=(0, 102), xlim=(-180, 180), title='by side')
+        ax_s.set_xticks(np.arange(-180, 181, 45))
+        for ax in (ax_h, ax_s):
+            ax.grid(alpha=0.3)
+        ax_s.legend(loc='lower right', fontsize=8)
+        fig.suptitle('What the maps missed of the targets: world %s' % world_name)
+        fig.tight_layout()
+        buf = io.BytesIO()
+        fig.savefig(buf, format='png', dpi=110)
+    finally:
+        plt.close(fig)
+    trial.write_atomic(path, buf.getvalue())
+
+
 def parser():
     ap = argparse.ArgumentParser(prog='breakdown', description=__doc__.split('\n\n')[0])
-    ap.add_argument('path', help='a trial directory (map.bt, summary.json) or a .bt/.ot file')
+    ap.add_argument('paths', nargs='+', metavar='path',
+                    help='a trial directory (map.bt, summary.json) or a .bt/.ot file; several: of one world')
     ap.add_argument('--world', help="world name or YAML path (default: the trial's summary.json)")
     ap.add_argument('--z-step', type=float, default=0.2, help='height band [m] (0.2)')
     ap.add_argument('--sectors', type=int, default=8, help='sides per target (8)')
-    ap.add_argument('--json', action='store_true', help='print JSON instead of text')
+    ap.add_argument('--json', action='store_true', help='print JSON instead of text (a list for several maps)')
+    ap.add_argument('--plot', metavar='FILE.png', help="also draw the maps' target breakdowns side by side")
     return ap
 
 
@@ -157,19 +205,35 @@ def resolve(path, world_name):
 
 def main(argv=None):
     args = parser().parse_args(argv)
+    results = []
     try:
-        bt, world_name = resolve(args.path, args.world)
-        world = load_world(world_name)
-        tree = scoring.read_tree(bt)
-        result = breakdown(scoring.Scorer(world), world, scoring.occupied_centers(tree),
-                           z_step=args.z_step, sectors=args.sectors)
+        if args.plot and not args.plot.lower().endswith('.png'):
+            raise ValueError('--plot %s: the figure is a PNG; name it FILE.png' % args.plot)
+        maps = [resolve(p, args.world) for p in args.paths]
+        worlds = sorted({w for _bt, w in maps})
+        if len(worlds) > 1:
+            raise ValueError('the maps are of different worlds (%s): their bands cannot be compared; '
+                             'break them down one world at a time'
+                             % ', '.join('%s: %s' % (p, w) for p, (_bt, w) in zip(args.paths, maps)))
+        world = load_world(worlds[0])
+        scorer = scoring.Scorer(world)
+        for bt, _world_name in maps:
+            results.append(breakdown(scorer, world, scoring.occupied_centers(scoring.read_tree(bt)),
+                                     z_step=args.z_step, sectors=args.sectors))
+        if args.plot:
+            if not results[0]['target_height']:
+                raise ValueError('--plot: world %s has no targets to draw' % worlds[0])
+            plot(results, [label(p) for p in args.paths], worlds[0], args.plot)
     except (ValueError, OSError) as e:
         print('breakdown: %s' % e, file=sys.stderr)
         return 2
     if args.json:
-        print(json.dumps(dict(result, map=bt, world=world_name), indent=1))
+        out = [dict(r, map=bt, world=w) for r, (bt, w) in zip(results, maps)]
+        print(json.dumps(out[0] if len(out) == 1 else out, indent=1))
     else:
-        print(format_text(result, '%s (world %s)' % (bt, world_name)))
+        print('\n\n'.join(format_text(r, '%s (world %s)' % (bt, w)) for r, (bt, w) in zip(results, maps)))
+    if args.plot:
+        print('breakdown: wrote %s' % args.plot, file=sys.stderr)
     return 0
 
 

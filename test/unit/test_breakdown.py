@@ -83,3 +83,32 @@ def test_cli_reads_a_trial_directory_and_refuses_bad_input(tmp_path, scorer, cap
     assert 'no map.bt' in capsys.readouterr().err
     assert breakdown.main([str(trial_dir), '--sectors', '0']) == 2
     assert 'sectors' in capsys.readouterr().err
+
+
+def test_several_maps_of_one_world_are_drawn_side_by_side_and_of_two_worlds_refused(tmp_path, scorer, capsys):
+    pts = duck(scorer)
+    for name, keep in (('whole', pts), ('top', pts[pts[:, 2] >= 0.5])):
+        folder = tmp_path / name
+        folder.mkdir()
+        tree = octomap.OcTree(RES)
+        tree.updateNodes(voxelise(keep), True)
+        assert tree.writeBinary(str(folder / 'map.bt').encode())
+        (folder / 'summary.json').write_text(json.dumps({'world': 'single_target', 'status': 'ok',
+                                                         'strategy': 'view_gain', 'seed': 3, 'duration': 120}))
+    figure = tmp_path / 'both.png'
+    assert breakdown.main([str(tmp_path / 'whole'), str(tmp_path / 'top'), '--json', '--plot', str(figure)]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert [r['target_completeness'] == 1.0 for r in out] == [True, False]
+    low = [f for lo, hi, n, f in out[1]['target_height'] if hi <= 0.5]
+    assert low and max(low) < 0.05                       # the second map has nothing of the duck below 0.5 m
+    assert figure.read_bytes()[:8] == b'\x89PNG\r\n\x1a\n' and figure.stat().st_size > 20000
+    assert breakdown.label(str(tmp_path / 'top')) == 'view_gain/3 at 120 s'
+    # another world's map beside them: refused, naming each map's world, and no figure is written
+    (tmp_path / 'top' / 'summary.json').write_text(json.dumps({'world': 'multiple_targets', 'status': 'ok'}))
+    figure.unlink()
+    assert breakdown.main([str(tmp_path / 'whole'), str(tmp_path / 'top'), '--plot', str(figure)]) == 2
+    err = capsys.readouterr().err
+    assert 'different worlds' in err and 'single_target' in err and 'multiple_targets' in err
+    assert not figure.exists()
+    assert breakdown.main([str(tmp_path / 'whole'), '--plot', str(tmp_path / 'both.svg')]) == 2
+    assert 'name it FILE.png' in capsys.readouterr().err
