@@ -566,7 +566,7 @@ def _variant_lines(trials):
     return lines
 
 
-def markdown(out_dir, trials, rows, claim_rows, others=()):
+def markdown(out_dir, trials, rows, claim_rows, others=(), other_strategies=None):
     """table.md text: per-metric tables, collisions and RTF, the claims, seeds and durations."""
     worlds = list(dict.fromkeys(r['world'] for r in rows))
     strategies = list(dict.fromkeys(r['strategy'] for r in rows))
@@ -579,6 +579,8 @@ def markdown(out_dir, trials, rows, claim_rows, others=()):
     title = os.path.basename(os.path.abspath(out_dir))
     if others:
         title += ', with the trials of %s' % ', '.join(os.path.basename(os.path.abspath(o)) for o in others)
+        if other_strategies is not None:
+            title += ' (of those: %s)' % ', '.join(other_strategies)
     lines = ['# Sweep report: %s' % title, '',
              '%d trials (%d ok, %d failed%s); worlds: %s; strategies: %s.'
              % (len(trials), n_ok, len(trials) - n_ok - n_stopped,
@@ -748,9 +750,14 @@ def time_to_markdown(trials, metric=TIME_TO[0], level=TIME_TO[1], paper=None):
     return lines
 
 
-def load_sweeps(out_dir, others=()):
+def load_sweeps(out_dir, others=(), worlds=None, other_strategies=None):
     """The trials of a sweep directory and of other sweeps read beside it (``--with``), each with
     ``'sweep'``: the directory it came from.
+
+    Args:
+        worlds (iterable of str or None): only these worlds' trials (``--worlds``); None: all.
+        other_strategies (iterable of str or None): of the other sweeps, only these strategies'
+            trials (``--with-strategies``: the baselines of a study, beside a variant in out_dir).
 
     Raises:
         ValueError: as :func:`load_trials`, or one world/strategy/seed in two of the directories.
@@ -758,6 +765,10 @@ def load_sweeps(out_dir, others=()):
     trials, seen = [], {}
     for folder in (out_dir,) + tuple(others):
         for t in load_trials(folder):
+            if worlds is not None and t['world'] not in worlds:
+                continue
+            if other_strategies is not None and folder != out_dir and t['strategy'] not in other_strategies:
+                continue
             key = (t['world'], t['strategy'], str(t['seed']))
             if key in seen:
                 raise ValueError('%s/%s/%s is in both %s and %s' % (key + (seen[key], folder)))
@@ -767,7 +778,7 @@ def load_sweeps(out_dir, others=()):
     return trials
 
 
-def write_report(out_dir, paper_path=None, claim_paths=(), others=()):
+def write_report(out_dir, paper_path=None, claim_paths=(), others=(), worlds=None, other_strategies=None):
     """Writes table.md, table.csv and the figures of a sweep directory, each atomically.
 
     Args:
@@ -778,6 +789,7 @@ def write_report(out_dir, paper_path=None, claim_paths=(), others=()):
         others (iterable of str): other sweep directories whose trials enter the tables and claims
             beside out_dir's (read only; the report is written into out_dir, with figures of the
             worlds out_dir has).
+        worlds, other_strategies: filters, as :func:`load_sweeps`.
 
     Returns:
         list of str: the paths written.
@@ -786,14 +798,15 @@ def write_report(out_dir, paper_path=None, claim_paths=(), others=()):
         ValueError: no trials under out_dir, a malformed summary.json or paper file.
         OSError: a file cannot be read or written.
     """
-    trials = load_sweeps(out_dir, others)
+    trials = load_sweeps(out_dir, others, worlds, other_strategies)
     if not trials:
-        raise ValueError(no_trials(out_dir))
+        raise ValueError(no_trials(out_dir) if worlds is None else
+                         'no trials of %s under %s' % (', '.join(worlds), ', '.join((out_dir,) + tuple(others))))
     paper = load_paper(paper_path)
     paper = dict(paper, claims=list(paper['claims']) + [c for path in claim_paths for c in load_paper(path)['claims']])
     rows = table(trials, paper)
     paths = []
-    md = (markdown(out_dir, trials, rows, claims(trials, paper), others)
+    md = (markdown(out_dir, trials, rows, claims(trials, paper), others, other_strategies)
           + '\n'.join(over_time_markdown(trials, metrics=OVER_TIME_METRICS, paper=paper)
                       + time_to_markdown(trials, paper=paper)) + '\n')
     for name, text in (('table.md', md),
@@ -820,13 +833,20 @@ def main(argv=None):
     parser.add_argument('--with', dest='others', metavar='DIR', action='append', default=[],
                         help='another sweep whose trials enter the tables and claims beside DIR\'s, read only '
                         '(repeatable; e.g. docs/reproduction for the paper\'s rooms)')
+    parser.add_argument('--worlds', nargs='+', metavar='WORLD',
+                        help='only these worlds\' trials (of DIR and of the --with sweeps)')
+    parser.add_argument('--with-strategies', nargs='+', metavar='STRATEGY',
+                        help='of the --with sweeps, only these strategies\' trials: the baselines, beside a '
+                        'parameter variant in DIR (sweep --nbv-params) of a strategy they also hold')
     args = parser.parse_args(argv)
+    if args.with_strategies and not args.others:
+        parser.error('--with-strategies filters the --with sweeps: give at least one --with DIR')
     logging.basicConfig(level=logging.WARNING, format='%(levelname)s %(name)s: %(message)s')
     for folder in [args.dir] + args.others:
         if not os.path.isdir(folder):
             raise SystemExit('report: %s is not a directory' % folder)
     try:
-        paths = write_report(args.dir, args.paper, args.claims, args.others)
+        paths = write_report(args.dir, args.paper, args.claims, args.others, args.worlds, args.with_strategies)
     except (OSError, ValueError) as e:
         raise SystemExit('report: %s' % e) from None
     for path in paths:

@@ -496,3 +496,23 @@ def test_the_report_reads_other_sweeps_beside_its_own_and_refuses_a_trial_in_bot
     with pytest.raises(SystemExit) as e:
         report.main([str(mine), '--with', str(theirs)])
     assert 'office/frontier/0 is in both %s and %s' % (mine, theirs) in str(e.value)
+
+
+def test_a_variant_is_reported_against_the_baselines_of_another_sweep(tmp_path):
+    variant, study = tmp_path / 'pillar_hall_view_gain_low', tmp_path / 'new_worlds'
+    sweep(variant, {('pillar_hall', 'view_gain'): [0.95, 0.96]}, nbv_params={'view_gain': {'heights': [0.5]}})
+    sweep(study, {('pillar_hall', 'view_gain'): [0.9, 0.91], ('pillar_hall', 'random_walk'): [0.8, 0.82],
+                  ('office', 'random_walk'): [0.7, 0.72]})
+    with pytest.raises(SystemExit, match='pillar_hall/view_gain/0 is in both'):
+        report.main([str(variant), '--with', str(study)])
+    report.main([str(variant), '--with', str(study), '--with-strategies', 'random_walk', '--worlds', 'pillar_hall'])
+    md = (variant / 'table.md').read_text()
+    assert md.startswith('# Sweep report: pillar_hall_view_gain_low, with the trials of new_worlds '
+                         '(of those: random_walk)')
+    assert 'worlds: pillar_hall; strategies: random_walk, view_gain.' in md
+    assert '| view_gain | 95.5 ± ' in md and '| random_walk | 81.0 ± ' in md   # the variant's, not the study's
+    assert 'Parameter variant: 2 view_gain trials' in md and 'office' not in md.split('## The claims')[0]
+    with pytest.raises(SystemExit, match='no trials of warehouse'):
+        report.main([str(variant), '--with', str(study), '--worlds', 'warehouse'])
+    with pytest.raises(SystemExit):
+        report.main([str(variant), '--with-strategies', 'random_walk'])     # filters nothing: refused
