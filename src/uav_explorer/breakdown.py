@@ -131,13 +131,27 @@ def _band_lines(rows, edges_fmt):
 
 
 def label(path):
-    """A map's name in a figure: ``strategy/seed at T s`` from its trial's summary.json, else the path."""
+    """A map's name in a figure: ``strategy/seed at T s`` from its trial's summary.json, with the
+    parameters of a variant (``nbv_params``: ``view_gain/heights=[0.5, 1.0]``); else the path."""
     folder = path if os.path.isdir(path) else os.path.dirname(path)
     s = trial.read_summary(folder) if os.path.isfile(os.path.join(folder, 'summary.json')) else None
-    if s and s.get('strategy') is not None and s.get('seed') is not None:
-        text = '%s/%s' % (s['strategy'], s['seed'])
-        return text + (' at %g s' % float(s['duration']) if s.get('duration') is not None else '')
-    return os.path.normpath(path)
+    if not (s and s.get('strategy') is not None and s.get('seed') is not None):
+        return os.path.normpath(path)
+    text = '%s/%s' % (s['strategy'], s['seed'])
+    if s.get('duration') is not None:
+        text += ' at %g s' % float(s['duration'])
+    if isinstance(s.get('nbv_params'), dict):
+        flat = []
+
+        def walk(d, prefix):
+            for k, v in d.items():
+                if isinstance(v, dict):
+                    walk(v, prefix + str(k) + '/')
+                else:
+                    flat.append('%s%s=%s' % (prefix, k, json.dumps(v)))
+        walk(s['nbv_params'], '')
+        text += ', ' + '; '.join(flat)
+    return text
 
 
 def plot(results, labels, world_name, path):

@@ -103,6 +103,11 @@ def test_several_maps_of_one_world_are_drawn_side_by_side_and_of_two_worlds_refu
     assert low and max(low) < 0.05                       # the second map has nothing of the duck below 0.5 m
     assert figure.read_bytes()[:8] == b'\x89PNG\r\n\x1a\n' and figure.stat().st_size > 20000
     assert breakdown.label(str(tmp_path / 'top')) == 'view_gain/3 at 120 s'
+    (tmp_path / 'variant').mkdir()
+    (tmp_path / 'variant' / 'summary.json').write_text(json.dumps({
+        'world': 'single_target', 'strategy': 'view_gain', 'seed': 3, 'duration': 120,
+        'nbv_params': {'view_gain': {'heights': [0.5, 1.0], 'lam': 0.5}}}))
+    assert breakdown.label(str(tmp_path / 'variant')) == 'view_gain/3 at 120 s, view_gain/heights=[0.5, 1.0]; view_gain/lam=0.5'
     # another world's map beside them: refused, naming each map's world, and no figure is written
     (tmp_path / 'top' / 'summary.json').write_text(json.dumps({'world': 'multiple_targets', 'status': 'ok'}))
     figure.unlink()
