@@ -446,9 +446,11 @@ def claims(trials, paper, alpha=ALPHA):
         for time_to the difference of lower medians), ``diff_ci`` ((low, high) 95 % bootstrap; nan for
         time_to), ``paper_diff_pp`` (float or None), ``paper_in_ci`` (bool, or None when there is
         nothing to compare), ``p``, ``holds`` (bool, or None when not testable: a cell needed has < 2
-        usable trials), ``why`` and ``tests``: every comparison the verdict rests on (a ``best`` claim
-        has one per world and rival), each a dict of ``world``, ``b``, ``diff``, ``diff_ci``, ``p`` and
-        ``holds``; empty when not testable.
+        usable trials, or a ``best`` claim's world has no trials), ``why`` and ``tests``: every
+        comparison the verdict rests on (a ``best`` claim has one per world and rival), each a dict of
+        ``world``, ``b``, ``diff``, ``diff_ci``, ``p`` and ``holds``; empty when not testable, but
+        for a ``best`` claim of which only some worlds have trials: those worlds' comparisons (``p``
+        and ``diff`` are theirs, and ``why`` says so).
 
     Raises:
         ValueError: a claim of unknown kind, without the keys of its kind, or with a measure out of range.
@@ -462,9 +464,15 @@ def claims(trials, paper, alpha=ALPHA):
         if lacking:
             raise ValueError('claim %r lacks %s' % (c.get('text'), ', '.join(lacking)))
         m = _measure(c)
+        absent = []
         if kind == 'best':
             worlds, against = list(c['worlds']), [s for s in c['against'] if s != c['a']]
-            tests = [_compare(trials, w, c['a'], b, m) for w in worlds for b in against]
+            # A sweep of some of the claim's worlds (a variant run in one world, ``--worlds``) still
+            # tests it there; the claim as a whole stays untestable, and says where it was tested.
+            present = {t['world'] for t in trials}
+            absent = [w for w in worlds if w not in present]
+            tested = worlds if len(absent) == len(worlds) else [w for w in worlds if w in present]
+            tests = [_compare(trials, w, c['a'], b, m) for w in tested for b in against]
         elif kind == 'gap':
             worlds, against = ['%s vs %s' % (c['world'], c['than_world'])], [c['b']]
             tests = [_compare_gap(trials, c, m)]
@@ -510,6 +518,10 @@ def claims(trials, paper, alpha=ALPHA):
                                  % (t['p'], alpha, c['a'], _verb(m), where(t), t['diff'], unit) for t in failing)
         if any(t['exact'] for t in tests):
             r['why'] += ' (constant samples, deterministic runs: exact comparison of the means)'
+        if absent:
+            r['why'] = 'not testable as a whole: no trials of %s; in %s alone it %s: %s' % (
+                ', '.join(absent), ', '.join(tested), 'holds' if r['holds'] else 'does not hold', r['why'])
+            r['holds'] = None
         out.append(r)
     return out
 

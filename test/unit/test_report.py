@@ -482,6 +482,29 @@ def test_each_comparison_of_a_best_claim_is_listed_with_its_own_difference_and_p
     assert '| frontier above at 10 s | office | frontier | view_gain | %+.1f pp' % d['tests'][1]['diff'] in md
 
 
+def test_a_best_claim_is_tested_in_the_worlds_a_sweep_has_and_stays_untestable_as_a_whole(tmp_path):
+    """A variant run in one of a claim's worlds: its comparisons there are listed, the verdict is not given."""
+    trials = recall_sweep(tmp_path)                          # office only
+    (c,) = report.claims(trials, recall_claim(time_to=90, worlds=['office', 'warehouse']))
+    assert c['holds'] is None and c['world'] == 'office, warehouse'
+    assert c['why'].startswith('not testable as a whole: no trials of warehouse; in office alone it holds: p = ')
+    assert [(t['world'], t['b'], t['holds']) for t in c['tests']] == [('office', 'frontier', True),
+                                                                      ('office', 'random_walk', True)]
+    (d,) = report.claims(trials, recall_claim(time_to=90, worlds=['office'], a='random_walk', against=['view_gain']))
+    (e,) = report.claims(trials, recall_claim(time_to=90, worlds=['warehouse', 'office'], a='random_walk',
+                                              against=['view_gain']))
+    assert e['holds'] is None and e['p'] == d['p'] and e['why'] == (
+        'not testable as a whole: no trials of warehouse; in office alone it does not hold: ' + d['why'])
+    (f,) = report.claims(trials, recall_claim(worlds=['warehouse']))          # none of its worlds: as before
+    assert f['holds'] is None and f['tests'] == [] and f['why'].startswith('not testable: warehouse/view_gain')
+    claims_file = tmp_path / 'mine.yaml'
+    claims_file.write_text('claims:\n  - {text: "view_gain first to 90", kind: best, metric: target_recall_10cm, '
+                           'time_to: 90, worlds: [office, warehouse], a: view_gain, against: [frontier, random_walk]}\n')
+    report.main([str(tmp_path), '--claims', str(claims_file)])
+    md = (tmp_path / 'table.md').read_text()
+    assert '| view_gain first to 90 | office | view_gain | random_walk | ' in md.split('## Every comparison')[1]
+
+
 def test_the_report_reads_other_sweeps_beside_its_own_and_refuses_a_trial_in_both(tmp_path):
     mine, theirs = tmp_path / 'new_worlds', tmp_path / 'reproduction'
     sweep(mine, {('office', 'frontier'): [0.8, 0.82]})
