@@ -405,7 +405,7 @@ def test_a_full_disk_stops_the_sweep_cleanly(fake, tmp_path):
         subprocess.run(['umount', '-l', str(disk)])
 
 
-@pytest.mark.parametrize('high', [4, 5])
+@pytest.mark.parametrize('high', [3, 4, 5])
 def test_a_low_plane_variant_is_the_default_planes_and_one_at_half_a_metre(high):
     """config/variants/view_gain_low_plane_<H>m.yaml, the studies of view_gain's height band, is a valid
     --nbv-params in every world H m high and changes only what it says: a 0.5 m plane below the
