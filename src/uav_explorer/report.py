@@ -456,6 +456,7 @@ def claims(trials, paper, alpha=ALPHA):
         ValueError: a claim of unknown kind, without the keys of its kind, or with a measure out of range.
     """
     out = []
+    present = {t['world'] for t in trials}
     for c in (paper or {}).get('claims') or []:
         kind = c.get('kind', 'beats')
         if kind not in CLAIM_KEYS:
@@ -469,9 +470,11 @@ def claims(trials, paper, alpha=ALPHA):
             worlds, against = list(c['worlds']), [s for s in c['against'] if s != c['a']]
             # A sweep of some of the claim's worlds (a variant run in one world, ``--worlds``) still
             # tests it there; the claim as a whole stays untestable, and says where it was tested.
-            present = {t['world'] for t in trials}
+            # None of them: not testable, as any claim whose cells lack trials.
             absent = [w for w in worlds if w not in present]
-            tested = worlds if len(absent) == len(worlds) else [w for w in worlds if w in present]
+            if len(absent) == len(worlds):
+                absent = []
+            tested = [w for w in worlds if w not in absent]
             tests = [_compare(trials, w, c['a'], b, m) for w in tested for b in against]
         elif kind == 'gap':
             worlds, against = ['%s vs %s' % (c['world'], c['than_world'])], [c['b']]
