@@ -4,7 +4,7 @@ import re
 import subprocess
 import time
 
-from uav_explorer.sweep import free_port  # noqa: F401 (the benchmarks import it from here)
+from uav_explorer.trial.processes import free_port  # noqa: F401 (the benchmarks import it from here)
 
 STOPPED = re.compile(r'sim: stopped at t=([0-9.]+) s after ([0-9.]+) s wall \(real-time factor ([0-9.]+)\)')
 

@@ -21,9 +21,11 @@ from scipy.spatial.transform import Rotation
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 from bench.machine import describe  # noqa: E402
 
-from uav_explorer import frontier, geometry  # noqa: E402
-from uav_explorer.grid import OccupancyGrid  # noqa: E402
-from uav_explorer.world import load_world  # noqa: E402
+from uav_explorer.mapping import frontier  # noqa: E402
+
+from uav_explorer.core import geometry
+from uav_explorer.mapping.grid import OccupancyGrid  # noqa: E402
+from uav_explorer.core.world import load_world  # noqa: E402
 
 
 def per_call(fn, number):

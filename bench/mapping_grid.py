@@ -20,8 +20,8 @@ import numpy as np
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..'))
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'src'))
 from bench.machine import describe  # noqa: E402
-from uav_explorer import frontier, raycast  # noqa: E402
-from uav_explorer.grid import OccupancyGrid  # noqa: E402
+from uav_explorer.mapping import frontier, raycast  # noqa: E402
+from uav_explorer.mapping.grid import OccupancyGrid  # noqa: E402
 
 BOUNDS = (np.zeros(3), np.array([10.0, 10.0, 5.0]))
 INNER = (np.array([0.075, 0.075, 0.0]), np.array([9.925, 9.925, 2.5]))   # wall faces, wall top

@@ -28,8 +28,9 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, '..'))
 sys.path.insert(0, os.path.join(HERE, '..', 'src'))
 from bench.machine import describe  # noqa: E402
-from uav_explorer import reconstruction as R  # noqa: E402
-from uav_explorer import scoring, world as W  # noqa: E402
+from uav_explorer.evaluation import reconstruction as R  # noqa: E402
+from uav_explorer.evaluation import scoring  # noqa: E402
+from uav_explorer.core import world as W
 
 RES = 0.05
 TRIAL_S = 570

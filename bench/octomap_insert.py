@@ -18,8 +18,8 @@ import octomap
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..'))
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'src'))
 from bench.machine import describe  # noqa: E402
-from uav_explorer.octomap_merge import MergedInserter  # noqa: E402
-from uav_explorer.scoring import occupied_centers  # noqa: E402
+from uav_explorer.mapping.octomap_merge import MergedInserter  # noqa: E402
+from uav_explorer.evaluation.scoring import occupied_centers  # noqa: E402
 
 RES = 0.05
 ROOM, HALF_T, WALL_H = 10.0, 0.075, 2.5

@@ -20,9 +20,9 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 from bench.launching import free_port  # noqa: E402
 from bench.machine import describe  # noqa: E402
-from uav_explorer import registry  # noqa: E402
+from uav_explorer.planning import strategies  # noqa: E402
 
-STRATEGIES = registry.names()
+STRATEGIES = strategies.names()
 KEYS = ('mesh_coverage', 'cell_coverage', 'surface_completeness', 'target_completeness', 'surface_accuracy')
 
 

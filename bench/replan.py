@@ -20,9 +20,12 @@ from scipy import ndimage
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 from bench.machine import describe  # noqa: E402
 
-from uav_explorer import astar, nbv, registry  # noqa: E402
+from uav_explorer.components.nbv_planner import from_config  # noqa: E402
+from uav_explorer.planning import astar, strategies  # noqa: E402
 
-from uav_explorer.status import FREE, OCCUPIED, UNKNOWN  # noqa: E402
+from uav_explorer.planning.view import make_view
+
+from uav_explorer.core.status import FREE, OCCUPIED, UNKNOWN  # noqa: E402
 RES = 0.5
 
 
@@ -68,7 +71,7 @@ def run(occ, replans, known, rng, strategy_name):
     """Times `replans` replans; returns per-stage and total latencies [ms] and the outcomes."""
     inflated = ndimage.binary_dilation(occ, structure=np.ones((3, 3, 3), dtype=bool))
     starts = np.argwhere(~inflated & (np.indices(occ.shape)[2] <= int(2.5 / RES)))
-    strategy = registry.from_config(strategy_name, rng)
+    strategy = from_config(strategy_name, rng)
     rows, outcomes = [], {'goal': 0, 'no goal': 0, 'no path': 0}
     for n in range(replans + 5):
         here = tuple(int(v) for v in starts[rng.integers(len(starts))])
@@ -77,7 +80,7 @@ def run(occ, replans, known, rng, strategy_name):
         t0 = time.perf_counter()
         front = frontier_mask(status)
         t1 = time.perf_counter()
-        view = nbv.make_view(status, front, passable, here, np.zeros(3), RES)
+        view = make_view(status, front, passable, here, np.zeros(3), RES)
         goal = strategy.choose(view)
         t2 = time.perf_counter()
         result = astar.astar(passable, here, goal, RES) if goal is not None else None

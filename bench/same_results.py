@@ -32,14 +32,16 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(HERE))
 from bench.machine import describe  # noqa: E402
 
-from uav_explorer import records, trial  # noqa: E402
-from uav_explorer.trial import read_object  # noqa: E402
+from uav_explorer.study import records  # noqa: E402
+
+from uav_explorer.evaluation import trial_dir
+from uav_explorer.evaluation.trial_dir import read_object  # noqa: E402
 
 #: summary fields that describe the machine or the checkout, not the trial's result
 MACHINE = ('wall_s', 'rtf', 'versions', 'world_file', 'reason')
 FINGERPRINTS = os.path.join(HERE, 'fingerprints.json')
 #: coverage.csv's columns when fingerprints.json was recorded without a list of its own
-FINGERPRINT_COLUMNS = trial.COLUMNS[:10]
+FINGERPRINT_COLUMNS = trial_dir.COLUMNS[:10]
 
 
 def metrics(summary):
@@ -55,7 +57,7 @@ def sha256(path):
 
 
 def run_sweep(out, worlds, strategies, seeds, duration, jobs):
-    cmd = [sys.executable, '-m', 'uav_explorer.sweep', '--worlds'] + worlds + ['--strategies'] + strategies + [
+    cmd = [sys.executable, '-m', 'uav_explorer.study.sweep', '--worlds'] + worlds + ['--strategies'] + strategies + [
         '--seeds', str(seeds), '--duration', '%g' % duration, '--jobs', str(jobs), '--out', out, '--no-report']
     print('running: sweep of %d trials of %g s (%d at a time) into %s' % (len(worlds) * len(strategies) * seeds,
                                                                         duration, jobs, out), flush=True)
@@ -135,7 +137,7 @@ def against_fingerprints(a, out):
     if not a.write:
         with open(FINGERPRINTS) as f:
             ref = json.load(f)
-    columns = list(trial.COLUMNS) if a.write else ref.get('coverage_columns', list(FINGERPRINT_COLUMNS))
+    columns = list(trial_dir.COLUMNS) if a.write else ref.get('coverage_columns', list(FINGERPRINT_COLUMNS))
     got = {}
     for w in worlds:
         for s in strategies:

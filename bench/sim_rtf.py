@@ -12,7 +12,7 @@ from bench.launching import run_until_sim_stops  # noqa: E402
 from bench.machine import describe  # noqa: E402
 
 from uav_explorer.sim.simulator import Simulator  # noqa: E402
-from uav_explorer.world import load_world  # noqa: E402
+from uav_explorer.core.world import load_world  # noqa: E402
 
 SIM_SECONDS = 60
 

@@ -21,9 +21,16 @@ from scipy import ndimage
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 from bench.machine import describe  # noqa: E402
 
-from uav_explorer import lidar, nbv, registry, scoring  # noqa: E402
-from uav_explorer.status import FREE, OCCUPIED, UNKNOWN  # noqa: E402
-from uav_explorer.world import load_world  # noqa: E402
+from uav_explorer.core import lidar  # noqa: E402
+
+from uav_explorer.planning.view import CellMap, make_view
+
+from uav_explorer.components.nbv_planner import from_config  # noqa: E402
+from uav_explorer.planning import strategies
+
+from uav_explorer.evaluation import scoring
+from uav_explorer.core.status import FREE, OCCUPIED, UNKNOWN  # noqa: E402
+from uav_explorer.core.world import load_world  # noqa: E402
 
 CELL, REGION = 0.1, 0.5
 
@@ -54,7 +61,7 @@ def run(world_name, decisions, known, seed):
     world = load_world(world_name)
     rng = np.random.default_rng(seed)
     occ, passable, _ = state(world, known, rng)
-    planner = registry.from_config('view_gain', np.random.default_rng(seed), world)
+    planner = from_config('view_gain', np.random.default_rng(seed), world)
     starts = np.argwhere(passable & (np.indices(passable.shape)[2] == int(1.25 / REGION)))
     centres = np.indices(occ.shape).reshape(3, -1).T * CELL + CELL / 2 + world.bounds_min
     times, goals = [], 0
@@ -65,9 +72,9 @@ def run(world_name, decisions, known, seed):
         near = (np.linalg.norm(centres - pos, axis=1) <= known).reshape(occ.shape)
         cells[near & ~occ] = FREE
         status = np.full(passable.shape, FREE, np.uint8)
-        view = nbv.make_view(status, np.zeros(passable.shape, bool), passable, here, world.bounds_min, REGION,
+        view = make_view(status, np.zeros(passable.shape, bool), passable, here, world.bounds_min, REGION,
                              bounds=(world.bounds_min, world.bounds_max), sensor=sensor(),
-                             cells=nbv.CellMap(cells, world.bounds_min, CELL), pose=(pos, 0.0))
+                             cells=CellMap(cells, world.bounds_min, CELL), pose=(pos, 0.0))
         t0 = time.perf_counter()
         goal = planner.choose(view)
         dt = time.perf_counter() - t0

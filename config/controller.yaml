@@ -1,5 +1,7 @@
-# controller node (the paper's P-controller, §III-E). Loaded inside <node>.
+# controller node (the paper's P-controller, §III-E). Its defaults: the node reads every key a launch file does not set from here.
 rate: 20.0                   # [Hz] control ticks on sim time (a divisor of the sync rate)
+world: single_target         # planning.launch passes its arg: whether it is cluttered decides ~brake 'auto'
+brake: auto                  # 'auto': the world file's `cluttered` says; true or false override it
 v_max: 2.0                   # [m/s]
 lookahead: 0.6               # [m] (0.05 with gain 1 is the paper's literal p[i+1]); short, so turns are not cut
 gain: 1.6                    # [1/s] (cruise ~1.45 m/s)

@@ -1,4 +1,4 @@
-# experiment_monitor node. Loaded inside <node>; experiment.launch passes its args for out, overwrite,
+# experiment_monitor node. Its defaults (the node reads every key a launch file does not set from here); experiment.launch passes its args for out, overwrite,
 # duration, world, strategy, seed and nbv_params.
 out: results/trial
 overwrite: false
@@ -6,6 +6,7 @@ duration: 570.0              # [s] sim time (the paper's trials)
 world: single_target
 strategy: frontier_random
 seed: 0
+brake: auto                  # the cluttered-world settings, recorded in the summary when on
 nbv_params: ''               # experiment.launch passes its nbv_params:= file, recorded in summary.json
 tol: 0.10                    # [m] scoring tolerance (DESIGN.md section 5)
 density: 400.0               # [1/m^2] samples on the true surfaces

@@ -1,8 +1,9 @@
-# nbv_planner node. Loaded inside <node>; planning.launch passes its args for strategy, seed and world.
+# nbv_planner node. Its defaults (the node reads every key a launch file does not set from here); planning.launch passes its args for strategy, seed and world.
 strategy: frontier_random    # a registered name (a block below) or module:Class from outside the package
 fallback: random_walk        # when the strategy has no reachable goal ('': hover instead)
 seed: 0
 world: single_target
+brake: auto                  # cluttered-world settings: 'auto' (the world file says), true, false
 allow_unknown: false
 arrival_tolerance: 0.3       # [m]
 stall_timeout: 8.0           # [s] sim

@@ -1,5 +1,6 @@
-# occupancy_grid node (the paper's two-level grid). Loaded inside <node>.
+# occupancy_grid node (the paper's two-level grid). Its defaults: the node reads every key a launch file does not set from here.
 world: single_target         # mapping.launch passes its arg
+brake: auto                  # cluttered-world settings: 'auto' (the world file says), true, false
 cell_resolution: 0.1         # [m]
 region_resolution: 0.5       # [m], the quadrotor's size
 update: logodds              # or: counts (the paper's thresholds)

@@ -1,4 +1,4 @@
-# octomap_server node (octomap_server's parameter names). Loaded inside <node>.
+# octomap_server node (octomap_server's parameter names). Its defaults: the node reads every key a launch file does not set from here.
 resolution: 0.05             # [m]
 frame_id: world
 sensor_model:

@@ -1,6 +1,6 @@
-# sim node (pybullet quadrotor + Hokuyo UTM-30LX, as hector_quadrotor). Loaded inside <node>; these are
-# the only defaults (a key missing on the parameter server is read from here), and a unit test holds this
-# file, the node's PARAMS and the README's parameter table together.
+# sim node (pybullet quadrotor + Hokuyo UTM-30LX, as hector_quadrotor). Its defaults, and the only ones:
+# the node reads every key the parameter server lacks from here, and a unit test holds this file, the
+# component's PARAMS and the generated parameter table together.
 world: single_target         # sim.launch passes its args for world, seed, gui, real_time_factor, duration
 seed: 0
 gui: false

@@ -5,7 +5,7 @@
   <arg name="world" default="single_target" doc="a name in config/worlds or a path to a world YAML"/>
   <arg name="strategy" default="frontier_random" doc="a registered strategy (the README's parameter table lists their blocks) or module:Class"/>
   <arg name="nbv_params" default="" doc="a YAML file of nbv_planner parameters loaded over config/nbv_planner.yaml (say a strategy's block); relative to where roslaunch was typed"/>
-  <arg name="brake" default="false" doc="the setting for cluttered worlds: the controller hovers before a turn-back near an obstacle (config/controller_brake.yaml), Unknown Cells beside Occupied ones keep the planner away (config/occupancy_grid_brake.yaml) and a frontier arrived at counts as visited (config/nbv_planner_brake.yaml); false: the paper's law, as docs/reproduction was recorded"/>
+  <arg name="brake" default="auto" doc="the settings for cluttered worlds: the controller hovers before a turn-back near an obstacle (config/controller_brake.yaml), Unknown Cells beside Occupied ones keep the planner away (config/occupancy_grid_brake.yaml) and a frontier arrived at counts as visited (config/nbv_planner_brake.yaml). auto: as the world file's `cluttered` says (the paper's rooms: the paper's law, as docs/reproduction was recorded; the worlds with obstacles: these settings); true or false override it"/>
   <arg name="seed" default="0"/>
   <arg name="duration" default="570" doc="[s] of sim time"/>
   <arg name="out" default="results/trial" doc="the trial directory"/>
@@ -41,8 +41,8 @@
   </include>
 
   <node pkg="uav_explorer" type="experiment_monitor" name="experiment_monitor" required="true" output="screen">
-    <rosparam command="load" file="$(find uav_explorer)/config/experiment_monitor.yaml"/>
     <param name="world" value="$(arg world)"/>
+    <param name="brake" value="$(arg brake)"/>
     <param name="strategy" value="$(arg strategy)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="duration" value="$(arg duration)"/>

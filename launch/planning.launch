@@ -4,23 +4,21 @@
   <arg name="strategy" default="frontier_random" doc="a registered strategy (the README's parameter table lists their blocks) or module:Class"/>
   <arg name="seed" default="0"/>
   <arg name="nbv_params" default="" doc="a YAML file of nbv_planner parameters loaded over config/nbv_planner.yaml (say a strategy's block)"/>
-  <arg name="brake" default="false" doc="load config/controller_brake.yaml (hover before a turn-back near an obstacle) and config/nbv_planner_brake.yaml (a frontier arrived at is visited): cluttered worlds (false: the paper's law)"/>
+  <arg name="brake" default="auto" doc="the cluttered-world settings (config/controller_brake.yaml: hover before a turn-back near an obstacle; config/nbv_planner_brake.yaml: a frontier arrived at is visited): auto follows the world file's `cluttered`, true or false override it"/>
 
   <node pkg="uav_explorer" type="astar_planner" name="astar_planner" output="screen" required="true">
-    <rosparam command="load" file="$(find uav_explorer)/config/astar_planner.yaml"/>
   </node>
 
   <node pkg="uav_explorer" type="nbv_planner" name="nbv_planner" output="screen" required="true">
-    <rosparam command="load" file="$(find uav_explorer)/config/nbv_planner.yaml"/>
-    <rosparam if="$(arg brake)" command="load" file="$(find uav_explorer)/config/nbv_planner_brake.yaml"/>
     <rosparam if="$(eval arg('nbv_params') != '')" command="load" file="$(arg nbv_params)"/>
     <param name="world" value="$(arg world)"/>
+    <param name="brake" value="$(arg brake)"/>
     <param name="strategy" value="$(arg strategy)"/>
     <param name="seed" value="$(arg seed)"/>
   </node>
 
   <node pkg="uav_explorer" type="controller" name="controller" output="screen" required="true">
-    <rosparam command="load" file="$(find uav_explorer)/config/controller.yaml"/>
-    <rosparam if="$(arg brake)" command="load" file="$(find uav_explorer)/config/controller_brake.yaml"/>
+    <param name="world" value="$(arg world)"/>
+    <param name="brake" value="$(arg brake)"/>
   </node>
 </launch>

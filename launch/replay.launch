@@ -21,7 +21,6 @@
   <node pkg="rosbag" type="play" name="play" output="log"
         args="--clock -r $(arg rate) -s $(arg start) -d $(arg delay) $(arg bag_path)"/>
   <node if="$(arg cloud)" pkg="uav_explorer" type="laser_to_cloud" name="laser_to_cloud" output="log">
-    <rosparam command="load" file="$(find uav_explorer)/config/laser_to_cloud.yaml"/>
     <param name="lockstep" value="false"/>
   </node>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find uav_explorer)/rviz/replay.rviz"/>

@@ -13,7 +13,6 @@
   <param name="/use_sim_time" value="true"/>
 
   <node pkg="uav_explorer" type="sim" name="sim" required="true" output="screen">
-    <rosparam command="load" file="$(find uav_explorer)/config/sim.yaml"/>
     <param name="world" value="$(arg world)"/>
     <param name="gui" value="$(arg gui)"/>
     <param name="seed" value="$(arg seed)"/>
@@ -23,7 +22,6 @@
   </node>
 
   <node if="$(arg laser_to_cloud)" pkg="uav_explorer" type="laser_to_cloud" name="laser_to_cloud" output="screen" required="true">
-    <rosparam command="load" file="$(find uav_explorer)/config/laser_to_cloud.yaml"/>
   </node>
 
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find uav_explorer)/rviz/sim.rviz"/>

@@ -34,7 +34,7 @@ env -i HOME="$HOME" LANG=C.UTF-8 PATH="$top/.venv/bin:/usr/local/bin:/usr/bin:/b
     echo "install space: the environment still names the checkout or the devel space: $ROS_PACKAGE_PATH / $PYTHONPATH"; exit 1;; esac
   where=$(rospack find uav_explorer) || exit 1
   [ "$where" = "$1/share/uav_explorer" ] || { echo "install space: rospack finds uav_explorer at $where"; exit 1; }
-  code=$(python -c "import uav_explorer.world as w; print(w.__file__)") || exit 1
+  code=$(python -c "import uav_explorer.core.world as w; print(w.__file__)") || exit 1
   case "$code" in "$1"/*) ;; *) echo "install space: python imports uav_explorer from $code"; exit 1;; esac
   roslaunch -p "$4" uav_explorer experiment.launch duration:=30 out:="$5" > "$6" 2>&1
 ' _ "$prefix" "$ws" "$top" "$port" "$out" "$tmp/trial.log" || { tail -30 "$tmp/trial.log" 2>/dev/null; fail "the trial did not run"; }

@@ -3,6 +3,7 @@
 name: office
 bounds: {min: [0, 0, 0], max: [20, 12, 3]}
 start: [1.5, 6.0, 0]
+cluttered: true              # obstacles: the cluttered-world settings (config/*_brake.yaml)
 takeoff_height: 1.2
 room: {height: 3.0, thickness: 0.15}
 objects:

@@ -3,6 +3,7 @@
 name: pillar_hall
 bounds: {min: [0, 0, 0], max: [16, 16, 4]}
 start: [1.2, 1.2, 0]
+cluttered: true              # obstacles: the cluttered-world settings (config/*_brake.yaml)
 takeoff_height: 1.5
 room: {height: 4.0, thickness: 0.15}
 objects:

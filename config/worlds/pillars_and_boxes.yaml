@@ -2,6 +2,7 @@
 name: pillars_and_boxes
 bounds: {min: [0, 0, 0], max: [12, 8, 4]}
 start: [1.5, 1.5, 0]
+cluttered: true              # obstacles: the cluttered-world settings (config/*_brake.yaml)
 takeoff_height: 1.5
 room: {height: 3.0, thickness: 0.15}
 objects:

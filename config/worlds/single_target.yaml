@@ -2,6 +2,7 @@
 name: single_target
 bounds: {min: [0, 0, 0], max: [10, 10, 5]}
 start: [2, 2, 0]
+cluttered: false             # the paper's law, as docs/reproduction was recorded
 takeoff_height: 2.0
 room: {height: 2.5, thickness: 0.15}
 objects:

@@ -3,6 +3,7 @@
 name: warehouse
 bounds: {min: [0, 0, 0], max: [25, 20, 5]}
 start: [1.5, 1.5, 0]
+cluttered: true              # obstacles: the cluttered-world settings (config/*_brake.yaml)
 takeoff_height: 1.5
 room: {height: 5.0, thickness: 0.15}
 objects:

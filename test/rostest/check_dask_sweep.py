@@ -22,9 +22,9 @@ import unittest
 import rospy
 import rostest
 
-from uav_explorer import trial, trial_run
+from uav_explorer.evaluation import trial_dir
 
-
+from uav_explorer.trial import processes as trial_processes
 def cmdline(pid):
     try:
         return open('/proc/%d/cmdline' % pid, 'rb').read().split(b'\0')
@@ -66,9 +66,9 @@ class Cluster:
     def trial_runners(self, worker):
         """{runner pid: its parent (the worker process)} of the trials running under a worker."""
         out = {}
-        for pid in trial_run.descendants(worker.pid):
+        for pid in trial_processes.descendants(worker.pid):
             c = cmdline(pid)
-            if b'uav_explorer.trial_run' in c:
+            if b'uav_explorer.trial.command' in c:
                 out[pid] = int(open('/proc/%d/stat' % pid).read().rsplit(')', 1)[1].split()[1])
         return out
 
@@ -87,8 +87,8 @@ class Cluster:
 
 def marked_by(worker_pid):
     """Processes carrying a trial mark made by the worker process worker_pid."""
-    prefix, pid = b'%s=' % trial_run.MARK.encode(), b':%d:' % worker_pid
-    return trial_run.environ_pids(lambda env: any(v.startswith(prefix) and pid in v for v in env))
+    prefix, pid = b'%s=' % trial_processes.MARK.encode(), b':%d:' % worker_pid
+    return trial_processes.environ_pids(lambda env: any(v.startswith(prefix) and pid in v for v in env))
 
 
 def wait_until(fn, timeout, step=0.5):
@@ -102,7 +102,7 @@ def wait_until(fn, timeout, step=0.5):
 
 
 def sweep_cmd(cluster, out, duration, seeds=2, *extra):
-    return [sys.executable, '-m', 'uav_explorer.sweep', '--scheduler-file', cluster.file, '--worlds',
+    return [sys.executable, '-m', 'uav_explorer.study.sweep', '--scheduler-file', cluster.file, '--worlds',
             'single_target', '--strategies', 'random_walk', 'frontier', '--seeds', str(seeds), '--duration',
             '%g' % duration, '--out', out] + list(extra)
 
@@ -134,7 +134,7 @@ class DaskSweepCheck(unittest.TestCase):
                     name = 'single_target/%s/%d' % (strategy, seed)
                     self.assertEqual(len(re.findall(r'ok +%s in ' % re.escape(name), text)), 1, text[-3000:])
                     folder = os.path.join(out, 'single_target', strategy, str(seed))
-                    s = trial.read_summary(folder)
+                    s = trial_dir.read_summary(folder)
                     self.assertEqual((s['status'], s['collisions']), ('ok', 0))
                     self.assertTrue(os.path.getsize(os.path.join(folder, 'map.bt')) > 1000)
                     self.assertTrue(os.path.isfile(os.path.join(out, 'logs', 'single_target_%s_%d' % (strategy, seed),
@@ -173,7 +173,7 @@ class DaskSweepCheck(unittest.TestCase):
 
     def test_an_unreachable_scheduler_is_refused_within_10_s(self):
         t0 = time.monotonic()
-        proc = subprocess.run([sys.executable, '-m', 'uav_explorer.sweep', '--scheduler', 'tcp://127.0.0.1:9',
+        proc = subprocess.run([sys.executable, '-m', 'uav_explorer.study.sweep', '--scheduler', 'tcp://127.0.0.1:9',
                                '--out', os.path.join(self.root, 'x'), '--seeds', '1', '--duration', '5'],
                               capture_output=True, text=True, timeout=120)
         self.assertEqual(proc.returncode, 2, proc.stdout + proc.stderr)
@@ -194,7 +194,7 @@ class DaskSweepCheck(unittest.TestCase):
             out = os.path.join(self.root, 'b')
             proc = subprocess.run(sweep_cmd(cluster, out, 5, 1), capture_output=True, text=True, timeout=300)
             self.assertEqual(proc.returncode, 1, proc.stdout + proc.stderr)
-            s = trial.read_summary(os.path.join(out, 'single_target', 'frontier', '0'))
+            s = trial_dir.read_summary(os.path.join(out, 'single_target', 'frontier', '0'))
             self.assertEqual(s['status'], 'failed')
             self.assertRegex(s['reason'], r'has uav_explorer 0\.0\.1\+old, the sweep has \S+')
         finally:

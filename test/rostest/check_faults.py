@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""rostest checker: the faults a trial survives, through the `trial` command (uav_explorer.trial_run).
+"""rostest checker: the faults a trial survives, through the `trial` command (uav_explorer.trial.command).
 
 - bad launch arguments are refused before anything runs, by name, exit code 2, nothing written;
 - a node killed with SIGKILL is a failure that names it and its exit code (exit code 1), and so is
@@ -23,12 +23,12 @@ import uuid
 import rospy
 import rostest
 
-from uav_explorer import trial, trial_run
+from uav_explorer.evaluation import trial_dir
 
-
+from uav_explorer.trial import processes as trial_processes
 def start(out, duration, mark, *extra):
-    env = dict(os.environ, **{trial_run.MARK: mark})
-    cmd = [sys.executable, '-m', 'uav_explorer.trial_run', '--port', '0', 'out:=' + out,
+    env = dict(os.environ, **{trial_processes.MARK: mark})
+    cmd = [sys.executable, '-m', 'uav_explorer.trial.command', '--port', '0', 'out:=' + out,
            'duration:=%g' % duration] + list(extra)
     return subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                             stdin=subprocess.DEVNULL, start_new_session=True)
@@ -38,7 +38,7 @@ def node_pid(mark, node, timeout=120):
     """The pid of a node of the marked trial, once it runs."""
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
-        for pid in trial_run.marked(mark):
+        for pid in trial_processes.marked(mark):
             try:
                 cmd = open('/proc/%d/cmdline' % pid, 'rb').read().split(b'\0')
             except OSError:
@@ -52,10 +52,10 @@ def node_pid(mark, node, timeout=120):
 def none_left(mark, timeout=60):
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
-        if not trial_run.marked(mark):
+        if not trial_processes.marked(mark):
             return []
         time.sleep(0.5)
-    return trial_run.marked(mark)
+    return trial_processes.marked(mark)
 
 
 class FaultsCheck(unittest.TestCase):
@@ -64,7 +64,7 @@ class FaultsCheck(unittest.TestCase):
         self.mark = 'faults-%s' % uuid.uuid4().hex[:8]
 
     def tearDown(self):
-        trial_run.kill_all(trial_run.marked(self.mark), signal.SIGKILL)
+        trial_processes.kill_all(trial_processes.marked(self.mark), signal.SIGKILL)
 
     def test_bad_arguments_are_refused_by_name_before_anything_runs(self):
         bad_world = os.path.join(self.root, 'bad_world.yaml')
@@ -77,7 +77,7 @@ class FaultsCheck(unittest.TestCase):
                             ('world:=' + bad_world, 'world:=' + bad_world), ('record:=yes please', 'record:=')):
             with self.subTest(arg=arg):
                 t0 = time.monotonic()
-                proc = subprocess.run([sys.executable, '-m', 'uav_explorer.trial_run', 'out:=' + out, arg],
+                proc = subprocess.run([sys.executable, '-m', 'uav_explorer.trial.command', 'out:=' + out, arg],
                                       capture_output=True, text=True, timeout=60)
                 self.assertEqual(proc.returncode, 2, proc.stdout + proc.stderr)
                 self.assertIn('trial: refused: ' + expect, proc.stderr)
@@ -92,7 +92,7 @@ class FaultsCheck(unittest.TestCase):
         pid = node_pid(self.mark, node)
         time.sleep(10)   # into the trial
         # the folder is owned while the trial runs
-        second = subprocess.run([sys.executable, '-m', 'uav_explorer.trial_run', 'out:=' + out, 'duration:=5',
+        second = subprocess.run([sys.executable, '-m', 'uav_explorer.trial.command', 'out:=' + out, 'duration:=5',
                                  'overwrite:=true'], capture_output=True, text=True, timeout=60)
         self.assertEqual(second.returncode, 2, second.stderr)
         self.assertRegex(second.stderr, r'another trial is running into this folder \(pid %d ' % proc.pid)
@@ -102,11 +102,11 @@ class FaultsCheck(unittest.TestCase):
         rospy.loginfo('check_faults: kill -9 of %s: the trial command ended %.1f s later with exit code %d',
                       node, time.monotonic() - t0, proc.returncode)
         self.assertEqual(proc.returncode, 1, text[-3000:])
-        s = trial.read_summary(out)
+        s = trial_dir.read_summary(out)
         self.assertIsNotNone(s, text[-3000:])
         self.assertEqual(s['status'], 'failed')
         self.assertRegex(s['reason'], r'^%s died \(exit -9\)' % node)
-        self.assertFalse(trial.interrupted(s))  # so the report and keep_records count it as failed
+        self.assertFalse(trial_dir.interrupted(s))  # so the report and keep_records count it as failed
         self.assertEqual(none_left(self.mark), [])
         return s
 
@@ -143,7 +143,7 @@ class FaultsCheck(unittest.TestCase):
             proc = start(out, 12, self.mark)
             text, _ = proc.communicate(timeout=300)
             self.assertEqual(proc.returncode, 1, text[-3000:])
-            s = trial.read_summary(out)
+            s = trial_dir.read_summary(out)
             rospy.loginfo('check_faults: full disk: exit code %d, summary: %s', proc.returncode,
                           s and s['reason'])
             if s is not None:

@@ -17,7 +17,9 @@ from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
 from scipy.spatial import cKDTree
 
-from uav_explorer import scoring, world
+from uav_explorer.evaluation import scoring
+
+from uav_explorer.core import world
 from uav_explorer.msg import Coverage
 from uav_explorer.srv import SaveMap
 

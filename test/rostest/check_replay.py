@@ -26,8 +26,8 @@ import rospkg
 import rospy
 import rostest
 
-from uav_explorer import screenshot
-from uav_explorer.sweep import free_port
+from uav_explorer.ros import screenshot
+from uav_explorer.trial.processes import free_port
 
 SCREEN = (1280, 800)
 PLAY_DONE = re.compile(r'\[play-\d+\] process has (finished cleanly|died.*)')

@@ -13,9 +13,11 @@ from nav_msgs.msg import Odometry
 from scipy.spatial import cKDTree
 from sensor_msgs.msg import PointCloud2
 
-from uav_explorer import conversions, scoring, world
+from uav_explorer.ros import conversions
 
+from uav_explorer.evaluation import scoring
 
+from uav_explorer.core import world
 class SimCheck(unittest.TestCase):
     def setUp(self):
         self.lock = threading.Lock()

@@ -16,7 +16,7 @@ import rospy
 import rostest
 import trimesh
 
-from uav_explorer.sweep import free_port
+from uav_explorer.trial.processes import free_port
 
 
 def run_trial(out, timeout, **args):

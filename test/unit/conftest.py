@@ -1,8 +1,8 @@
 """Fixtures shared by the unit tests."""
 import pytest
 
-from uav_explorer import scoring
-from uav_explorer.world import load_world
+from uav_explorer.evaluation import scoring
+from uav_explorer.core.world import load_world
 
 
 @pytest.fixture(scope='session')

@@ -1,13 +1,11 @@
-"""A* and Dijkstra on the Region grid (uav_explorer.astar): optimality, validity, clear refusals."""
+"""A* and Dijkstra on the Region grid (uav_explorer.planning.astar): optimality, validity, clear refusals."""
 import math
 
 import numpy as np
 import pytest
 from scipy.sparse.csgraph import dijkstra
 
-from uav_explorer import astar
-
-
+from uav_explorer.planning import astar
 def reference_costs(mask, start, res):
     """Dijkstra by scipy on a graph built here with plain loops (independent of region_graph)."""
     shape = mask.shape

@@ -1,12 +1,11 @@
-"""What a map missed (uav_explorer.breakdown): per surface, height band and side of the targets."""
+"""What a map missed (uav_explorer.evaluation.breakdown): per surface, height band and side of the targets."""
 import json
 
 import numpy as np
 import octomap
 import pytest
 
-from uav_explorer import breakdown
-
+from uav_explorer.evaluation import breakdown
 RES = 0.05
 
 

@@ -7,7 +7,7 @@ import rospy
 import tf2_ros
 from geometry_msgs.msg import TransformStamped
 
-from uav_explorer.nodes import common
+from uav_explorer.ros import common
 
 
 class Proxy:

@@ -1,11 +1,11 @@
-"""The §III-E path follower (uav_explorer.controller): scaling law, densify, limits, goal, frames."""
+"""The §III-E path follower (uav_explorer.control.controller): scaling law, densify, limits, goal, frames."""
 import math
 
 import numpy as np
 import pytest
 
-from uav_explorer import controller
-from uav_explorer.controller import PathFollower, densify, sigmoid_scale
+from uav_explorer.control import controller
+from uav_explorer.control.controller import PathFollower, densify, sigmoid_scale
 
 
 def test_scaling_law_hand_values():

@@ -1,4 +1,4 @@
-"""The message <-> numpy boundary (uav_explorer.conversions), without a master."""
+"""The message <-> numpy boundary (uav_explorer.ros.conversions), without a master."""
 import math
 
 import numpy as np
@@ -6,7 +6,9 @@ import pytest
 import rospy
 from sensor_msgs.msg import PointCloud2, PointField
 
-from uav_explorer import conversions, geometry
+from uav_explorer.ros import conversions
+
+from uav_explorer.core import geometry
 from uav_explorer.msg import RegionGrid
 
 

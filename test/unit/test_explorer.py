@@ -1,12 +1,12 @@
-"""The explorer core's states and replan triggers, without a master (uav_explorer.explorer)."""
+"""The explorer core's states and replan triggers, without a master (uav_explorer.planning.explorer)."""
 import logging
 
 import numpy as np
 import pytest
 
-from uav_explorer import explorer
-from uav_explorer.explorer import EXPLORE, TAKEOFF, Explorer, Goal
-from uav_explorer.status import FREE, OCCUPIED
+from uav_explorer.planning import explorer
+from uav_explorer.planning.explorer import EXPLORE, TAKEOFF, Explorer, Goal
+from uav_explorer.core.status import FREE, OCCUPIED
 
 S = 1_000_000_000  # one second [ns]
 ORIGIN, RES = np.zeros(3), 1.0
@@ -120,7 +120,7 @@ def test_a_goal_that_takes_too_long_replans():
 
 
 def test_the_fallback_takes_over_and_is_said_once(caplog):
-    caplog.set_level(logging.INFO, logger='uav_explorer.explorer')
+    caplog.set_level(logging.INFO, logger='uav_explorer.planning.explorer')
     e, planner, step = explore(Scripted(), fallback=Scripted((3, 3, 2), (2, 2, 2)), name='frontier')
     np.testing.assert_allclose(step.plan[-1], [3.5, 3.5, 2.5])
     assert e.fell_back

@@ -1,10 +1,10 @@
-"""Frontier Regions (uav_explorer.frontier): both detectors, and exactly where they agree."""
+"""Frontier Regions (uav_explorer.mapping.frontier): both detectors, and exactly where they agree."""
 import cv2
 import numpy as np
 import pytest
 
-from uav_explorer import frontier
-from uav_explorer.frontier import FREE, OCCUPIED, UNKNOWN, canny_frontiers, frontiers, neighbour_frontiers
+from uav_explorer.mapping import frontier
+from uav_explorer.mapping.frontier import FREE, OCCUPIED, UNKNOWN, canny_frontiers, frontiers, neighbour_frontiers
 
 
 def in_plane_reference(status, diagonal):
@@ -147,7 +147,7 @@ def test_dilation_equals_scipy_ndimage():
     """frontier's shifted-OR dilation is bit-identical to scipy.ndimage.binary_dilation (kept
     because it is ~3x faster on the Region grid, bench/library_swaps.py)."""
     from scipy import ndimage
-    from uav_explorer.frontier import _dilate
+    from uav_explorer.mapping.frontier import _dilate
     rng = np.random.default_rng(3)
     for shape in ((20, 20, 10), (1, 4, 3), (5, 1, 1), (2, 2, 2)):
         for _ in range(20):

@@ -6,9 +6,7 @@ import math
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from uav_explorer import geometry
-
-
+from uav_explorer.core import geometry
 def test_rotations_match_scipy():
     rng = np.random.default_rng(5)
     qs = rng.normal(size=(500, 4))

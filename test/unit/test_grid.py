@@ -1,12 +1,12 @@
-"""The two-level occupancy grid (uav_explorer.grid): Cell updates, Region rules, coverage, inflation."""
+"""The two-level occupancy grid (uav_explorer.mapping.grid): Cell updates, Region rules, coverage, inflation."""
 import math
 
 import numpy as np
 from scipy import ndimage
 import pytest
 
-from uav_explorer import frontier
-from uav_explorer.grid import FREE, FRONTIER, INFLATED, OCCUPIED, UNKNOWN, OccupancyGrid
+from uav_explorer.mapping import frontier
+from uav_explorer.mapping.grid import FREE, FRONTIER, INFLATED, OCCUPIED, UNKNOWN, OccupancyGrid
 
 EMPTY = np.zeros((0, 3))
 
@@ -286,7 +286,7 @@ def test_reset_and_parameters():
 def test_compiled_log_odds_update_is_the_numpy_update(threshold):
     """raycast.JIT runs the Cell update compiled: the same float32 log-odds, states and Region
     tallies as numpy's, scan after scan."""
-    from uav_explorer import raycast
+    from uav_explorer.mapping import raycast
     rng = np.random.default_rng(3)
     scans = []
     for _ in range(25):
@@ -310,7 +310,7 @@ def test_compiled_log_odds_update_is_the_numpy_update(threshold):
 
 
 def test_status_constants_match_the_message():
-    from uav_explorer import status
+    from uav_explorer.core import status
     from uav_explorer.msg import RegionGrid
     assert (status.UNKNOWN, status.FREE, status.OCCUPIED, status.STATUS_MASK, status.FRONTIER, status.INFLATED) == \
         (RegionGrid.UNKNOWN, RegionGrid.FREE, RegionGrid.OCCUPIED, RegionGrid.STATUS_MASK, RegionGrid.FRONTIER,

@@ -3,7 +3,7 @@ import math
 
 import numpy as np
 
-from uav_explorer import geometry, lidar
+from uav_explorer.core import geometry, lidar
 from uav_explorer.sim.simulator import LASER_MOUNT_RPY, LASER_MOUNT_XYZ
 
 

@@ -1,5 +1,5 @@
-"""The lock-step barrier's rules (uav_explorer.lockstep)."""
-from uav_explorer.lockstep import Ack, Barrier
+"""The lock-step barrier's rules (uav_explorer.sim.lockstep)."""
+from uav_explorer.sim.lockstep import Ack, Barrier
 
 MS = 1000000
 

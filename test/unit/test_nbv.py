@@ -1,13 +1,22 @@
-"""Next-best-view strategies (uav_explorer.nbv) on hand-made Region grids."""
+"""Next-best-view strategies (uav_explorer.planning.strategies.paper) on hand-made Region grids."""
 import logging
 
 import numpy as np
 import pytest
 from scipy import stats
 
-from uav_explorer import nbv, params, registry, waypoints
-from uav_explorer.world import load_world
-from uav_explorer.status import FREE, OCCUPIED, UNKNOWN
+from uav_explorer.planning.strategies import waypoints
+from uav_explorer.planning.strategies.frontier import Frontier, FrontierRandom
+from uav_explorer.planning.strategies.predefined import Predefined
+from uav_explorer.planning.strategies.random_walk import RandomWalk
+from uav_explorer.planning.view import make_view
+
+from uav_explorer.core import params
+
+from uav_explorer.components.nbv_planner import from_config
+from uav_explorer.planning import strategies
+from uav_explorer.core.world import load_world
+from uav_explorer.core.status import FREE, OCCUPIED, UNKNOWN
 
 
 def corridor(n=10, frontier_at=(), res=1.0, current=(0, 0, 0), blocked=()):
@@ -18,7 +27,7 @@ def corridor(n=10, frontier_at=(), res=1.0, current=(0, 0, 0), blocked=()):
     frontier = np.zeros(status.shape, dtype=bool)
     for i in frontier_at:
         frontier[i] = True
-    return nbv.make_view(status, frontier, status == FREE, current, np.zeros(3), res)
+    return make_view(status, frontier, status == FREE, current, np.zeros(3), res)
 
 
 def room(current=(1, 1, 0)):
@@ -28,40 +37,40 @@ def room(current=(1, 1, 0)):
     frontier = np.zeros(status.shape, dtype=bool)
     frontier[0, :, 0] = frontier[:3, 5, 0] = True
     frontier[5, :, 0] = True  # behind the wall: never reachable
-    return nbv.make_view(status, frontier, status == FREE, current, np.zeros(3), 0.5)
+    return make_view(status, frontier, status == FREE, current, np.zeros(3), 0.5)
 
 
 def test_frontier_prefers_the_band_beyond_min_distance():
     view = corridor(frontier_at=(1, 4, 7))
-    assert nbv.Frontier(min_distance=1.5).choose(view) == (4, 0, 0)
-    assert nbv.Frontier(min_distance=5.0).choose(view) == (7, 0, 0)
-    assert nbv.Frontier(min_distance=0.0).choose(view) == (1, 0, 0)
+    assert Frontier(min_distance=1.5).choose(view) == (4, 0, 0)
+    assert Frontier(min_distance=5.0).choose(view) == (7, 0, 0)
+    assert Frontier(min_distance=0.0).choose(view) == (1, 0, 0)
 
 
 def test_frontier_falls_back_to_the_nearest_when_the_band_is_empty():
     view = corridor(frontier_at=(2, 1))
-    assert nbv.Frontier(min_distance=5.0).choose(view) == (1, 0, 0)
+    assert Frontier(min_distance=5.0).choose(view) == (1, 0, 0)
 
 
 def test_frontier_uses_path_cost_and_reachability():
     # Frontier at 3 is straight-line near but behind an obstacle: not reachable in a corridor.
     view = corridor(frontier_at=(3, 8), blocked=(2,))
-    assert nbv.Frontier().choose(view) is None
+    assert Frontier().choose(view) is None
     view = room()
-    goal = nbv.Frontier(min_distance=0.0).choose(view)
+    goal = Frontier(min_distance=0.0).choose(view)
     assert goal[0] < 3 and view.frontier[goal]
-    assert nbv.Frontier().choose(corridor()) is None  # no frontier at all
+    assert Frontier().choose(corridor()) is None  # no frontier at all
 
 
 def test_frontier_skips_visited_frontiers_and_gives_up_when_only_those_are_left():
-    f = nbv.Frontier(min_distance=0.0)
+    f = Frontier(min_distance=0.0)
     assert f.choose(corridor(frontier_at=(2, 5))) == (2, 0, 0)
     assert f.choose(corridor(frontier_at=(2, 5), current=(2, 0, 0))) == (5, 0, 0)
     # Back at 0: 2 was visited and did not clear, so 5 — unless skip_visited is off (the paper).
     assert f.choose(corridor(frontier_at=(2, 5))) == (5, 0, 0)
-    paper = nbv.Frontier(min_distance=0.0, skip_visited=False)
-    paper.choose(corridor(frontier_at=(2, 5), current=(2, 0, 0)))
-    assert paper.choose(corridor(frontier_at=(2, 5))) == (2, 0, 0)
+    literal = Frontier(min_distance=0.0, skip_visited=False)
+    literal.choose(corridor(frontier_at=(2, 5), current=(2, 0, 0)))
+    assert literal.choose(corridor(frontier_at=(2, 5))) == (2, 0, 0)
     assert f.choose(corridor(frontier_at=(2,), current=(5, 0, 0))) is None  # only a visited one: random walk
 
 
@@ -73,15 +82,15 @@ def test_a_frontier_arrived_at_from_the_region_beside_it_is_visited_only_with_vi
         status = np.full((10, 1, 1), FREE, dtype=np.uint8)
         frontier = np.zeros(status.shape, dtype=bool)
         frontier[[1, 9]] = True
-        return nbv.make_view(status, frontier, status == FREE, (int(x // 0.5), 0, 0), np.zeros(3), 0.5,
+        return make_view(status, frontier, status == FREE, (int(x // 0.5), 0, 0), np.zeros(3), 0.5,
                              pose=(np.array([x, 0.25, 0.25]), 0.0))
-    paper = nbv.Frontier(min_distance=0.0)
-    near = nbv.Frontier(min_distance=0.0, visit_radius=0.3)
-    short = nbv.Frontier(min_distance=0.0, visit_radius=0.26)
-    noisy = nbv.FrontierRandom(np.random.default_rng(0), min_distance=0.0, sigma=0.0, visit_radius=0.3)
-    for f in (paper, near, short, noisy):
+    literal = Frontier(min_distance=0.0)
+    near = Frontier(min_distance=0.0, visit_radius=0.3)
+    short = Frontier(min_distance=0.0, visit_radius=0.26)
+    noisy = FrontierRandom(np.random.default_rng(0), min_distance=0.0, sigma=0.0, visit_radius=0.3)
+    for f in (literal, near, short, noisy):
         assert f.choose(at(2.25)) == (1, 0, 0)
-    assert paper.choose(at(1.02)) == (1, 0, 0) and (1, 0, 0) not in paper.visited   # back to it, for ever
+    assert literal.choose(at(1.02)) == (1, 0, 0) and (1, 0, 0) not in literal.visited   # back to it, for ever
     assert near.choose(at(1.02)) == (9, 0, 0) and (1, 0, 0) in near.visited         # reached, so visited
     assert noisy.choose(at(1.02)) == (9, 0, 0)
     assert short.choose(at(1.02)) == (1, 0, 0)                                       # 0.27 m is beyond 0.26
@@ -89,7 +98,7 @@ def test_a_frontier_arrived_at_from_the_region_beside_it_is_visited_only_with_vi
 
 def test_random_walk_picks_only_reachable_free_regions_uniformly():
     view = room()
-    walk = nbv.RandomWalk(np.random.default_rng(0))
+    walk = RandomWalk(np.random.default_rng(0))
     reachable = {tuple(p) for p in np.argwhere(np.isfinite(view.costs) & view.passable)} - {view.current}
     assert len(reachable) == 17
     draws = [walk.choose(view) for _ in range(3400)]
@@ -98,7 +107,7 @@ def test_random_walk_picks_only_reachable_free_regions_uniformly():
     assert stats.chisquare(counts).pvalue > 1e-3
     status = np.full((2, 1, 1), OCCUPIED, dtype=np.uint8)
     status[0] = FREE
-    lonely = nbv.make_view(status, status == 9, status == FREE, (0, 0, 0), np.zeros(3), 0.5)
+    lonely = make_view(status, status == 9, status == FREE, (0, 0, 0), np.zeros(3), 0.5)
     assert walk.choose(lonely) is None
 
 
@@ -106,7 +115,7 @@ def many_frontiers(current=(4, 4, 1)):
     rng = np.random.default_rng(7)
     status = np.full((9, 9, 3), FREE, dtype=np.uint8)
     frontier = rng.random(status.shape) < 0.3
-    return nbv.make_view(status, frontier, status == FREE, current, np.zeros(3), 0.5)
+    return make_view(status, frontier, status == FREE, current, np.zeros(3), 0.5)
 
 
 def goals(strategy, currents):
@@ -118,19 +127,19 @@ CURRENTS = [(4, 4, 1), (1, 1, 0), (7, 2, 2), (3, 6, 1), (8, 8, 0), (0, 5, 2)] * 
 
 def test_frontier_random_noise_depends_only_on_the_seed():
     def run(seed):
-        return goals(nbv.FrontierRandom(np.random.default_rng(seed), sigma=1.0), CURRENTS)
+        return goals(FrontierRandom(np.random.default_rng(seed), sigma=1.0), CURRENTS)
     assert run(3) == run(3)
     assert any(run(3) != run(s) for s in (4, 5, 6))
 
 
 def test_frontier_random_with_sigma_zero_is_frontier():
-    noisy = nbv.FrontierRandom(np.random.default_rng(1), sigma=0.0)
-    assert goals(noisy, CURRENTS) == goals(nbv.Frontier(), CURRENTS)
+    noisy = FrontierRandom(np.random.default_rng(1), sigma=0.0)
+    assert goals(noisy, CURRENTS) == goals(Frontier(), CURRENTS)
 
 
 def test_frontier_random_gaussian_noise_changes_the_choice_sometimes():
-    plain = goals(nbv.Frontier(skip_visited=False), CURRENTS)
-    noisy = goals(nbv.FrontierRandom(np.random.default_rng(2), sigma=1.0, skip_visited=False), CURRENTS)
+    plain = goals(Frontier(skip_visited=False), CURRENTS)
+    noisy = goals(FrontierRandom(np.random.default_rng(2), sigma=1.0, skip_visited=False), CURRENTS)
     assert plain != noisy
     view = many_frontiers()
     for g in noisy[:1]:
@@ -139,9 +148,9 @@ def test_frontier_random_gaussian_noise_changes_the_choice_sometimes():
 
 def test_seed_code_mode_takes_random_steps_at_rate_p_random():
     view = room()
-    s = nbv.FrontierRandom(np.random.default_rng(11), mode='seed_code', p_random=0.3, skip_visited=False)
+    s = FrontierRandom(np.random.default_rng(11), mode='seed_code', p_random=0.3, skip_visited=False)
     n = 3000
-    frontier_goal = nbv.Frontier(skip_visited=False).choose(view)
+    frontier_goal = Frontier(skip_visited=False).choose(view)
     chosen = [s.choose(view) for _ in range(n)]
     assert s.random_steps / n == pytest.approx(0.3, abs=0.03)
     off = sum(g != frontier_goal for g in chosen)
@@ -149,14 +158,14 @@ def test_seed_code_mode_takes_random_steps_at_rate_p_random():
 
 
 def test_predefined_skips_blocked_waypoints_and_loops(caplog):
-    caplog.set_level(logging.INFO, logger='uav_explorer.nbv')
+    caplog.set_level(logging.INFO, logger='uav_explorer.planning.strategies.predefined')
     status = np.full((8, 1, 1), FREE, dtype=np.uint8)
     status[5] = OCCUPIED
     waypoints = [(2.2, 0.2, 0.2), (5.5, 0.5, 0.5), (20.0, 0.5, 0.5), (6.4, 0.1, 0.3)]
-    p = nbv.Predefined(waypoints)
+    p = Predefined(waypoints)
 
     def at(i):
-        return nbv.make_view(status, status == 9, status == FREE, (i, 0, 0), np.zeros(3), 1.0)
+        return make_view(status, status == 9, status == FREE, (i, 0, 0), np.zeros(3), 1.0)
 
     assert p.choose(at(0)) == (2, 0, 0)
     assert p.choose(at(1)) == (2, 0, 0)  # not there yet: same waypoint
@@ -170,10 +179,10 @@ def test_predefined_skips_blocked_waypoints_and_loops(caplog):
 
 def test_predefined_loops_over_reachable_waypoints():
     status = np.full((6, 1, 1), FREE, dtype=np.uint8)
-    p = nbv.Predefined([(1.5, 0.5, 0.5), (4.5, 0.5, 0.5)])
+    p = Predefined([(1.5, 0.5, 0.5), (4.5, 0.5, 0.5)])
 
     def at(i):
-        return nbv.make_view(status, status == 9, status == FREE, (i, 0, 0), np.zeros(3), 1.0)
+        return make_view(status, status == 9, status == FREE, (i, 0, 0), np.zeros(3), 1.0)
     seq = []
     here = 0
     for _ in range(5):
@@ -185,19 +194,19 @@ def test_predefined_loops_over_reachable_waypoints():
 
 def test_the_registry_builds_each_from_its_block_and_lists_names_on_error(single):
     rng = np.random.default_rng(0)
-    assert registry.names()[:4] == ('predefined', 'random_walk', 'frontier', 'frontier_random')
-    for name in registry.names():
-        assert hasattr(registry.from_config(name, rng, single), 'choose')
-    assert registry.from_config('frontier_random', rng, mode='seed_code', p_random=0.5).p_random == 0.5
-    assert len(registry.from_config('predefined', rng, single, pattern='seed_code').waypoints) == 28
-    with pytest.raises(registry.StrategyError) as err:
-        registry.get('frontier_random_walk')
-    for name in registry.names():
+    assert strategies.names()[:4] == ('predefined', 'random_walk', 'frontier', 'frontier_random')
+    for name in strategies.names():
+        assert hasattr(from_config(name, rng, single), 'choose')
+    assert from_config('frontier_random', rng, mode='seed_code', p_random=0.5).p_random == 0.5
+    assert len(from_config('predefined', rng, single, pattern='seed_code').waypoints) == 28
+    with pytest.raises(strategies.StrategyError) as err:
+        strategies.get('frontier_random_walk')
+    for name in strategies.names():
         assert name in str(err.value)
     with pytest.raises(params.ParamError, match='~frontier: no parameter sigma'):
-        registry.from_config('frontier', rng, sigma=1.0)
+        from_config('frontier', rng, sigma=1.0)
     with pytest.raises(params.ParamError, match="~frontier_random/mode: must be one of 'gaussian', 'seed_code'"):
-        registry.from_config('frontier_random', rng, mode='uniform')
+        from_config('frontier_random', rng, mode='uniform')
 
 
 def footprint_distance(points, box):

@@ -3,7 +3,7 @@ import logging
 
 import rospy
 
-from uav_explorer.nodes import common
+from uav_explorer.ros import common
 
 
 def test_package_warnings_go_through_rospy(monkeypatch):
@@ -12,14 +12,14 @@ def test_package_warnings_go_through_rospy(monkeypatch):
         monkeypatch.setattr(rospy, level, lambda text, _level=level: said.append((_level, text)))
     log = common.route_package_logging()
     try:
-        logging.getLogger('uav_explorer.nbv').warning('predefined: skipping waypoint %d', 3)
-        logging.getLogger('uav_explorer.grid').error('bad %s', 'map')
-        logging.getLogger('uav_explorer.octomap_merge').debug('flush: %d scans', 40)  # below INFO: dropped
+        logging.getLogger('uav_explorer.planning.strategies.predefined').warning('skipping waypoint %d', 3)
+        logging.getLogger('uav_explorer.mapping.grid').error('bad %s', 'map')
+        logging.getLogger('uav_explorer.mapping.octomap_merge').debug('flush: %d scans', 40)  # below INFO: dropped
         logging.getLogger('somebody_else').warning('not ours')
         common.route_package_logging()  # a second call adds no second handler
-        logging.getLogger('uav_explorer.world').info('loaded')
+        logging.getLogger('uav_explorer.core.world').info('loaded')
     finally:
         log.handlers = [h for h in log.handlers if not isinstance(h, common.RosoutHandler)]
         log.propagate = True
-    assert said == [('logwarn', 'nbv: predefined: skipping waypoint 3'), ('logerr', 'grid: bad map'),
+    assert said == [('logwarn', 'predefined: skipping waypoint 3'), ('logerr', 'grid: bad map'),
                     ('loginfo', 'world: loaded')]

@@ -3,8 +3,8 @@ import numpy as np
 import octomap
 import pytest
 
-from uav_explorer import scoring
-from uav_explorer.octomap_merge import MergedInserter, tree_grid
+from uav_explorer.evaluation import scoring
+from uav_explorer.mapping.octomap_merge import MergedInserter, tree_grid
 
 RES = 0.05
 LO, HI = np.zeros(3), np.array([10.0, 10.0, 5.0])
@@ -243,7 +243,7 @@ def test_compiled_flush_writes_the_numpy_flush_map_byte_for_byte(tmp_path):
     """The compiled batch bookkeeping (raycast.JIT) is the numpy code made fast: the same updates
     reach the tree in the same order, so the saved .bt files are the same bytes, and the mirrors
     hold the same float32 values."""
-    from uav_explorer import raycast
+    from uav_explorer.mapping import raycast
     scans = random_scans(45, seed=5, no_return=0.05)
     files = []
     for jit in (True, False):

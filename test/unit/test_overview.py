@@ -4,8 +4,8 @@ import io
 import matplotlib.image
 import numpy as np
 
-from uav_explorer import overview
-from uav_explorer.world import load_world
+from uav_explorer.evaluation import overview
+from uav_explorer.core.world import load_world
 
 
 def test_the_overview_shows_map_trail_targets_and_curves():

@@ -5,8 +5,8 @@ import os
 
 import pytest
 
-from uav_explorer import params, resources
-from uav_explorer.nodes import params_table
+from uav_explorer.core import params, resources
+from uav_explorer.components import params_table
 
 
 SPECS = {s.node: s for s in params_table.specs()}
@@ -45,7 +45,7 @@ def test_brake_overlays_set_valid_parameters_of_their_node(overlay):
 
 def test_readme_parameter_table_matches():
     readme = os.path.join(resources.package_dir(), 'README.md')
-    assert params_table.main(['--check', readme]) == 0, 'regenerate with python -m uav_explorer.nodes.params_table'
+    assert params_table.main(['--check', readme]) == 0, 'regenerate with python -m uav_explorer.components.params_table'
 
 
 def test_problems_name_a_stray_key_a_missing_default_and_a_bad_value():

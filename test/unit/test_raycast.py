@@ -1,9 +1,9 @@
-"""Exact voxel traversal (uav_explorer.raycast) against a brute-force slab test of every cell."""
+"""Exact voxel traversal (uav_explorer.mapping.raycast) against a brute-force slab test of every cell."""
 import numpy as np
 import pytest
 
-from uav_explorer import raycast
-from uav_explorer.raycast import GridSpec, scan_cells, traverse
+from uav_explorer.mapping import raycast
+from uav_explorer.mapping.raycast import GridSpec, scan_cells, traverse
 
 #: An awkward grid: non-zero corner, non-round resolution, unequal sides.
 SPEC = GridSpec([-1.0, 0.5, 0.2], 0.3, (7, 5, 6))

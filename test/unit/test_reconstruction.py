@@ -1,11 +1,9 @@
-"""The reconstructed model and its Tanks-and-Temples scores (uav_explorer.reconstruction)."""
+"""The reconstructed model and its Tanks-and-Temples scores (uav_explorer.evaluation.reconstruction)."""
 import numpy as np
 import pytest
 import trimesh
 
-from uav_explorer import reconstruction as R
-
-
+from uav_explorer.evaluation import reconstruction as R
 def test_scores_against_hand_computed_values():
     truth = np.array([[0.0, 0, 0], [1.0, 0, 0], [2.0, 0, 0], [3.0, 0, 0]])
     recon = np.array([[0.0, 0.03, 0], [1.0, 0.08, 0], [5.0, 0, 0]])

@@ -1,13 +1,15 @@
-"""A sweep's trial records (uav_explorer.records): small enough for git, the same report, resumable."""
+"""A sweep's trial records (uav_explorer.study.records): small enough for git, the same report, resumable."""
 import json
 import os
 
 import numpy as np
 import pytest
 
-from uav_explorer import records, report, sweep
-from uav_explorer.trial import read_summary
-from uav_explorer.world import worlds_dir
+from uav_explorer.study import records, sweep
+from uav_explorer.study.sweep import args as sweep_args
+from uav_explorer.study.report import cli as report_cli
+from uav_explorer.evaluation.trial_dir import read_summary
+from uav_explorer.core.world import worlds_dir
 
 HEADER = ('t,mesh_coverage,cell_coverage,surface_completeness,target_completeness,surface_accuracy,'
           'occupied_voxels,collisions,path_length_m,replans')
@@ -71,8 +73,8 @@ def test_records_are_small_and_give_the_same_table(tmp_path):
     # the failed trial is kept as failed, not dropped
     assert read_summary(str(kept / 'single_target' / 'random_walk' / '3'))['status'] == 'failed'
 
-    report.write_report(str(full))
-    report.write_report(str(kept))
+    report_cli.write_report(str(full))
+    report_cli.write_report(str(kept))
     table = (full / 'table.md').read_text()
     assert '60 s' in table and '300 s' in table        # the times the records must hold
     assert (kept / 'table.md').read_text() == table
@@ -96,12 +98,12 @@ def test_a_sweep_resumes_from_restored_records(tmp_path):
     assert not (kept / 'single_target' / 'frontier_random' / '3').exists()     # the interrupted trial
     restored = tmp_path / 'restored'
     assert records.keep(str(kept), str(restored)) == (7, 0)
-    for w, s, seed in sweep.plan(['single_target'], ['frontier_random', 'random_walk'], 4):
-        done = sweep.is_done(read_summary(sweep.trial_path(str(restored), w, s, seed)), 570.0)
+    for w, s, seed in sweep_args.plan(['single_target'], ['frontier_random', 'random_walk'], 4):
+        done = sweep_args.is_done(read_summary(sweep_args.trial_path(str(restored), w, s, seed)), 570.0)
         assert done == (seed < 3), (s, seed)       # seed 3 failed or was stopped: it runs again
-    args = sweep.parser().parse_args(['--worlds', 'single_target', '--strategies', 'random_walk',
+    args = sweep_args.parser().parse_args(['--worlds', 'single_target', '--strategies', 'random_walk',
                                       '--seeds', '4', '--duration', '570', '--out', str(restored)])
-    sweep.check_args(args)                          # same settings: the sweep takes the folder
+    sweep_args.check_args(args)                          # same settings: the sweep takes the folder
 
 
 def test_a_trial_already_there_is_left_alone(tmp_path):

@@ -6,9 +6,13 @@ import sys
 import numpy as np
 import pytest
 
-from uav_explorer import nbv, params, registry, resources
-from uav_explorer.explorer import Goal
-from uav_explorer.status import FREE, UNKNOWN
+from uav_explorer.planning.view import make_view
+
+from uav_explorer.core import params, resources
+
+from uav_explorer.planning import registry
+from uav_explorer.planning.explorer import Goal
+from uav_explorer.core.status import FREE, UNKNOWN
 
 
 class Hover:
@@ -36,7 +40,7 @@ def view(shape=(6, 6, 4), unknown_corner=True):
     if unknown_corner:
         status[4:, 4:, :] = UNKNOWN
     passable = status == FREE
-    return nbv.make_view(status, np.zeros(shape, bool), passable, (1, 1, 1), np.zeros(3), 1.0,
+    return make_view(status, np.zeros(shape, bool), passable, (1, 1, 1), np.zeros(3), 1.0,
                          bounds=(np.zeros(3), np.array(shape, float)))
 
 

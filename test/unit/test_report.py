@@ -1,4 +1,4 @@
-"""The sweep report (uav_explorer.report): statistics, the paper's claims, table.md/table.csv, figures."""
+"""The sweep report (uav_explorer.study.report): statistics, the paper's claims, table.md/table.csv, figures."""
 import csv
 import json
 import math
@@ -7,8 +7,13 @@ import os
 import numpy as np
 import pytest
 
-from uav_explorer import report
-
+from uav_explorer.study.report import claims as report_claims
+from uav_explorer.study.report import cli as report_cli
+from uav_explorer.study.report import markdown as report_md
+from uav_explorer.study.report import stats as report_stats
+from uav_explorer.study.report import tables as report_tables
+from uav_explorer.study.report import trials as report_trials
+from uav_explorer.core import resources
 FR_SINGLE = [0.90, 0.92, 0.94]    # single_target/frontier_random: 92.0 ± 4.3027 * 2 / sqrt(3) = 5.0 %
 
 
@@ -37,7 +42,7 @@ def sweep(root, cells, **kw):
         for seed, v in enumerate(values):
             add_trial(root, world, strategy, seed, mesh_coverage=v, target_completeness=v - 0.1,
                       surface_completeness=v - 0.2, **kw)
-    return report.load_trials(str(root))
+    return report_trials.load_trials(str(root))
 
 
 def by_text(claims, word):
@@ -47,34 +52,34 @@ def by_text(claims, word):
 # -- statistics ---------------------------------------------------------------------------------------
 
 def test_mean_ci_hand_values():
-    mean, half = report.mean_ci([1, 2, 3])
+    mean, half = report_stats.mean_ci([1, 2, 3])
     assert mean == pytest.approx(2.0) and half == pytest.approx(4.302653 / math.sqrt(3), abs=1e-4)
     assert half == pytest.approx(2.4841, abs=1e-4)
-    assert report.mean_ci([1, 2, 3], level=0.90)[1] == pytest.approx(2.919986 / math.sqrt(3), abs=1e-4)
-    mean, half = report.mean_ci([4.0])
+    assert report_stats.mean_ci([1, 2, 3], level=0.90)[1] == pytest.approx(2.919986 / math.sqrt(3), abs=1e-4)
+    mean, half = report_stats.mean_ci([4.0])
     assert mean == 4.0 and math.isnan(half)
-    assert all(math.isnan(v) for v in report.mean_ci([]))
+    assert all(math.isnan(v) for v in report_stats.mean_ci([]))
 
 
 def test_welch_larger_equal_and_constant_samples():
-    diff, p = report.welch([10, 11, 12, 13], [1, 2, 3, 4])
+    diff, p = report_stats.welch([10, 11, 12, 13], [1, 2, 3, 4])
     assert diff == pytest.approx(9.0) and p < 0.05
     # one-sided: the reversed question is answered "no", equal samples give p = 0.5
-    assert report.welch([1, 2, 3, 4], [10, 11, 12, 13])[1] > 0.95
-    assert report.welch([1, 2, 3], [1, 2, 3]) == (0.0, pytest.approx(0.5))
+    assert report_stats.welch([1, 2, 3, 4], [10, 11, 12, 13])[1] > 0.95
+    assert report_stats.welch([1, 2, 3], [1, 2, 3]) == (0.0, pytest.approx(0.5))
     # identical deterministic runs: 0/0 in the t statistic, the means decide exactly
-    assert report.welch([0.7] * 5, [0.6] * 5) == (pytest.approx(0.1), 0.0)
-    assert report.welch([0.6] * 5, [0.7] * 5)[1] == 1.0
-    assert report.welch([0.7] * 5, [0.7] * 5) == (0.0, 1.0)
-    assert math.isnan(report.welch([1.0], [0.0, 1.0])[1])
+    assert report_stats.welch([0.7] * 5, [0.6] * 5) == (pytest.approx(0.1), 0.0)
+    assert report_stats.welch([0.6] * 5, [0.7] * 5)[1] == 1.0
+    assert report_stats.welch([0.7] * 5, [0.7] * 5) == (0.0, 1.0)
+    assert math.isnan(report_stats.welch([1.0], [0.0, 1.0])[1])
 
 
 def test_bootstrap_ci_is_reproducible_and_covers_the_difference():
     a, b = [95, 96, 97], [84, 85, 86]
-    lo, hi = report.bootstrap_diff_ci(a, b)
+    lo, hi = report_stats.bootstrap_diff_ci(a, b)
     assert lo < 11 < hi and 9.6 <= lo and hi <= 12.4          # resampled means stay within 95..97, 84..86
-    assert report.bootstrap_diff_ci(a, b) == (lo, hi)
-    assert report.bootstrap_diff_ci([0.7] * 4, [0.6] * 4) == pytest.approx((0.1, 0.1))
+    assert report_stats.bootstrap_diff_ci(a, b) == (lo, hi)
+    assert report_stats.bootstrap_diff_ci([0.7] * 4, [0.6] * 4) == pytest.approx((0.1, 0.1))
 
 
 # -- claims -------------------------------------------------------------------------------------------
@@ -88,7 +93,7 @@ def test_claims_hold_when_the_data_say_so(tmp_path):
              ('multiple_targets', 'random_walk'): [0.80, 0.81, 0.82],   # no advantage here
              ('multiple_targets', 'frontier_random'): [0.85, 0.86, 0.87],
              ('multiple_targets', 'predefined'): [0.90, 0.91, 0.92]}
-    result = report.claims(sweep(tmp_path, cells), report.load_paper())
+    result = report_claims.claims(sweep(tmp_path, cells), report_trials.load_paper())
     assert len(result) == 3
     first = by_text(result, 'frontier_random beats')
     assert first['holds'] is True and first['p'] < 0.05
@@ -109,7 +114,7 @@ def test_claim_with_too_few_trials_is_not_testable(tmp_path):
              ('single_target', 'random_walk'): [0.84, 0.85, 0.86],
              ('multiple_targets', 'frontier'): [0.80],
              ('multiple_targets', 'random_walk'): [0.80, 0.81]}
-    result = report.claims(sweep(tmp_path, cells), report.load_paper())
+    result = report_claims.claims(sweep(tmp_path, cells), report_trials.load_paper())
     assert by_text(result, 'frontier_random beats')['holds'] is True
     second = by_text(result, 'frontier beats')
     assert second['holds'] is None and math.isnan(second['p'])
@@ -123,7 +128,7 @@ def test_failed_trials_do_not_make_a_claim_testable(tmp_path):
     sweep(tmp_path, {('single_target', 'random_walk'): [0.84, 0.85]})
     add_trial(tmp_path, 'single_target', 'frontier_random', 0, mesh_coverage=0.95)
     add_trial(tmp_path, 'single_target', 'frontier_random', 1, status='failed', mesh_coverage=0.99)
-    first = by_text(report.claims(report.load_trials(str(tmp_path)), report.load_paper()), 'frontier_random')
+    first = by_text(report_claims.claims(report_trials.load_trials(str(tmp_path)), report_trials.load_paper()), 'frontier_random')
     assert first['holds'] is None and 'single_target/frontier_random has 1 ok trial, 1 failed' in first['why']
 
 
@@ -134,7 +139,7 @@ def test_write_report_tables_and_figures(tmp_path):
                      ('single_target', 'random_walk'): [0.80, 0.82, 0.84]})
     add_trial(tmp_path, 'single_target', 'frontier_random', 7, status='failed', curve=False,
               mesh_coverage=0.10)
-    paths = report.write_report(str(tmp_path))
+    paths = report_cli.write_report(str(tmp_path))
     names = sorted(os.path.basename(p) for p in paths)
     assert names == ['completeness_single_target.png', 'curves_single_target.png', 'table.csv', 'table.md']
     assert all(os.path.isfile(p) for p in paths)
@@ -166,7 +171,7 @@ def test_table_rows_count_failed_and_sum_collisions(tmp_path):
     add_trial(tmp_path, 'single_target', 'frontier', 1, mesh_coverage=0.8, collisions=3)
     add_trial(tmp_path, 'single_target', 'frontier', 2, status='failed')
     paper = {'table2': {'mesh_coverage': {'single_target': {'frontier': 87.5}}}}
-    [row] = report.table(report.load_trials(str(tmp_path)), paper)
+    [row] = report_tables.table(report_trials.load_trials(str(tmp_path)), paper)
     assert (row['n_ok'], row['n_failed'], row['collisions_sum'], row['collisions_max']) == (2, 1, 5, 3)
     assert row['mesh_coverage'].mean == pytest.approx(85.0) and row['mesh_coverage'].n == 2
     assert row['paper']['mesh_coverage'] == 87.5 and row['paper']['target_completeness'] is None
@@ -176,7 +181,7 @@ def test_table_rows_count_failed_and_sum_collisions(tmp_path):
 def test_differing_durations_are_reported(tmp_path):
     add_trial(tmp_path, 'single_target', 'frontier', 0, mesh_coverage=0.9, duration=300.0)
     add_trial(tmp_path, 'single_target', 'frontier', 1, mesh_coverage=0.8, duration=570.0)
-    report.write_report(str(tmp_path))
+    report_cli.write_report(str(tmp_path))
     md = (tmp_path / 'table.md').read_text()
     assert 'differing durations (300 s, 570 s)' in md
 
@@ -186,22 +191,22 @@ def test_a_parameter_variant_is_named_and_a_cell_mixing_it_with_the_defaults_is_
     add_trial(tmp_path, 'single_target', 'frontier', 0, mesh_coverage=0.9)
     add_trial(tmp_path, 'single_target', 'view_gain', 0, mesh_coverage=0.9, nbv_params=low)
     add_trial(tmp_path, 'single_target', 'view_gain', 1, mesh_coverage=0.8, nbv_params=low)
-    report.write_report(str(tmp_path))
+    report_cli.write_report(str(tmp_path))
     md = (tmp_path / 'table.md').read_text()
     assert ('Parameter variant: 2 view_gain trials ran with nbv_params {"view_gain": {"heights": [0.5, 1.0]}}'
             in md)
     assert 'mix trials of different parameters' not in md
     add_trial(tmp_path, 'single_target', 'view_gain', 2, mesh_coverage=0.7)
-    report.write_report(str(tmp_path))
+    report_cli.write_report(str(tmp_path))
     assert 'Cells mix trials of different parameters (single_target/view_gain)' in (tmp_path / 'table.md').read_text()
     plain = tmp_path / 'plain'
     add_trial(plain, 'single_target', 'frontier', 0, mesh_coverage=0.9)
-    report.write_report(str(plain))
+    report_cli.write_report(str(plain))
     assert 'Parameter variant' not in (plain / 'table.md').read_text()
 
 
 def test_paper_file_has_null_cells_and_the_three_claims():
-    paper = report.load_paper()
+    paper = report_trials.load_paper()
     cells = paper['table2']['mesh_coverage']
     assert set(cells) == {'single_target', 'multiple_targets'}
     assert all(v is None for w in cells.values() for v in w.values())
@@ -215,24 +220,24 @@ def test_malformed_summary_names_the_file(tmp_path):
     folder = add_trial(tmp_path, 'single_target', 'frontier', 0, mesh_coverage=0.9)
     (folder / 'summary.json').write_text('{"status": "ok", ')
     with pytest.raises(ValueError, match='single_target/frontier/0/summary.json'):
-        report.load_trials(str(tmp_path))
+        report_trials.load_trials(str(tmp_path))
     with pytest.raises(SystemExit, match='summary.json'):
-        report.main([str(tmp_path)])
+        report_cli.main([str(tmp_path)])
 
 
 def test_cli_empty_dir_exits_with_a_message(tmp_path):
     with pytest.raises(SystemExit) as e:
-        report.main([str(tmp_path)])
+        report_cli.main([str(tmp_path)])
     assert 'no trials' in str(e.value) and str(tmp_path) in str(e.value)
     with pytest.raises(SystemExit, match='not a directory'):
-        report.main([str(tmp_path / 'missing')])
+        report_cli.main([str(tmp_path / 'missing')])
 
 
 def test_cli_prints_the_written_paths(tmp_path, capsys):
     sweep(tmp_path, {('single_target', 'frontier'): [0.9, 0.8]})
     paper = tmp_path / 'paper.yaml'
     paper.write_text('table2: {mesh_coverage: {single_target: {frontier: 80.0}}}\nclaims: []\n')
-    report.main([str(tmp_path), '--paper', str(paper)])
+    report_cli.main([str(tmp_path), '--paper', str(paper)])
     printed = capsys.readouterr().out.split()
     assert sorted(os.path.basename(p) for p in printed) == [
         'completeness_single_target.png', 'curves_single_target.png', 'table.csv', 'table.md']
@@ -242,7 +247,7 @@ def test_cli_prints_the_written_paths(tmp_path, capsys):
 def test_over_time_gives_the_mean_curve_at_each_time_and_at_the_end(tmp_path):
     # curves ramp linearly to mesh_coverage at t = 10 s: at 5 s they are at half of it
     trials = sweep(tmp_path, {('single_target', 'frontier'): [0.8, 0.6]})
-    rows = report.over_time(trials, 'mesh_coverage', times=(5.0, 20.0))
+    rows = report_tables.over_time(trials, 'mesh_coverage', times=(5.0, 20.0))
     (row,) = rows
     assert (row['world'], row['strategy'], row['n']) == ('single_target', 'frontier', 2)
     (t5, m5, h5), (t_end, m_end, h_end) = row['cells']  # 20 s is past the end: only 5 s and the end
@@ -250,7 +255,7 @@ def test_over_time_gives_the_mean_curve_at_each_time_and_at_the_end(tmp_path):
     assert m5 == pytest.approx(35.0) and m_end == pytest.approx(70.0)
     # two values 80, 60 -> sd 14.14, half-width t(0.975, 1) * 14.14 / sqrt(2) = 12.706 * 10
     assert h_end == pytest.approx(127.06, rel=1e-3)
-    text = '\n'.join(report.over_time_markdown(trials, metrics=('mesh_coverage',), times=(5.0,)))
+    text = '\n'.join(report_md.over_time_markdown(trials, metrics=('mesh_coverage',), times=(5.0,)))
     assert '| single_target | frontier | 2 | 35.0 ± 63.5 | 70.0 ± 127.1 |' in text
 
 
@@ -260,10 +265,10 @@ def test_an_interrupted_trial_is_not_counted_as_failed(tmp_path):
     s = json.loads((folder / 'summary.json').read_text())
     s['reason'] = 'interrupted at t=12.00 s of 570 s'
     (folder / 'summary.json').write_text(json.dumps(s))
-    trials = report.load_trials(str(tmp_path))
-    (row,) = report.table(trials, report.load_paper())
+    trials = report_trials.load_trials(str(tmp_path))
+    (row,) = report_tables.table(trials, report_trials.load_paper())
     assert (row['n_ok'], row['n_failed'], row['n_interrupted']) == (2, 0, 1)
-    text = report.markdown(str(tmp_path), trials, [row], [])
+    text = report_md.markdown(str(tmp_path), trials, [row], [])
     assert '3 trials (2 ok, 0 failed, 1 interrupted' in text
 
 
@@ -281,15 +286,15 @@ def test_time_to_90_percent_recall_is_the_first_row_there_and_censored_when_neve
     add_recall_trial(tmp_path, 'office', 'frontier', 2, [0.1, 0.2, 0.3, 0.4, 0.5])         # never: >= 20 s
     add_recall_trial(tmp_path, 'office', 'random_walk', 0, [0.1, 0.2, 0.3, 0.4, 0.5])
     add_recall_trial(tmp_path, 'office', 'random_walk', 1, [0.1, 0.2, 0.3, 0.4, 0.95])     # 20 s
-    trials = report.load_trials(str(tmp_path))
-    rows = {r['strategy']: r for r in report.time_to(trials)}
+    trials = report_trials.load_trials(str(tmp_path))
+    rows = {r['strategy']: r for r in report_tables.time_to(trials)}
     f = rows['frontier']
     assert (f['n'], f['reached'], f['median'], f['median_censored']) == (3, 2, 15.0, False)
     assert f['times'] == [(0, 15.0, True), (1, 5.0, True), (2, 20.0, False)]
     rw = rows['random_walk']
     # 20 s reached and 20 s censored: the lower median is the reached one, sorted first
     assert (rw['reached'], rw['median'], rw['median_censored']) == (1, 20.0, False)
-    text = '\n'.join(report.time_to_markdown(trials))
+    text = '\n'.join(report_md.time_to_markdown(trials))
     assert '| office | frontier | 3 | 2 | 15 | 15, 5, ≥20 |' in text
     assert 'right-censored' in text
 
@@ -297,15 +302,15 @@ def test_time_to_90_percent_recall_is_the_first_row_there_and_censored_when_neve
 def test_a_censored_median_is_marked_as_a_lower_bound(tmp_path):
     for seed in range(3):
         add_recall_trial(tmp_path, 'office', 'predefined', seed, [0.1, 0.95] if seed == 0 else [0.1, 0.2])
-    (row,) = report.time_to(report.load_trials(str(tmp_path)))
+    (row,) = report_tables.time_to(report_trials.load_trials(str(tmp_path)))
     assert (row['reached'], row['median'], row['median_censored']) == (1, 5.0, True)
-    assert '| office | predefined | 3 | 1 | ≥5 |' in '\n'.join(report.time_to_markdown(report.load_trials(str(tmp_path))))
+    assert '| office | predefined | 3 | 1 | ≥5 |' in '\n'.join(report_md.time_to_markdown(report_trials.load_trials(str(tmp_path))))
 
 
 def test_sweeps_without_recall_columns_get_no_time_to_section(tmp_path):
     trials = sweep(tmp_path, {('single_target', 'frontier'): [0.8, 0.6]})
-    assert report.time_to(trials) == [] and report.time_to_markdown(trials) == []
-    paths = report.write_report(str(tmp_path))
+    assert report_tables.time_to(trials) == [] and report_md.time_to_markdown(trials) == []
+    paths = report_cli.write_report(str(tmp_path))
     md = open(os.path.join(str(tmp_path), 'table.md')).read()
     assert 'Time to' not in md and 'target_recall_10cm' not in md and paths
 
@@ -314,23 +319,23 @@ def test_sweeps_without_recall_columns_get_no_time_to_section(tmp_path):
 
 def test_welch_gap_hand_values():
     # gap = (3 - 0) - (1 - 0) = 2; se = sqrt(2/2) = 1 (only a1 varies); df = 1: Cauchy, sf(2) = 1/2 - atan(2)/pi
-    gap, p = report.welch_gap([2, 4], [0, 0], [1, 1], [0, 0])
+    gap, p = report_stats.welch_gap([2, 4], [0, 0], [1, 1], [0, 0])
     assert gap == pytest.approx(2.0) and p == pytest.approx(0.5 - math.atan(2) / math.pi)
-    assert report.welch_gap([1, 1], [0, 0], [0.5, 0.5], [0, 0]) == (0.5, 0.0)      # constant: exact
-    assert report.welch_gap([1, 1], [0, 0], [1, 1], [0, 0]) == (0.0, 1.0)
-    lo, hi = report.bootstrap_sum_ci(zip(([2, 4], [0, 0], [1, 1], [0, 0]), (1, -1, -1, 1)))
+    assert report_stats.welch_gap([1, 1], [0, 0], [0.5, 0.5], [0, 0]) == (0.5, 0.0)      # constant: exact
+    assert report_stats.welch_gap([1, 1], [0, 0], [1, 1], [0, 0]) == (0.0, 1.0)
+    lo, hi = report_stats.bootstrap_sum_ci(zip(([2, 4], [0, 0], [1, 1], [0, 0]), (1, -1, -1, 1)))
     assert 1.0 <= lo <= 2.0 <= hi <= 3.0
 
 
 def test_logrank_sooner_takes_never_reached_as_censored():
     sooner = ([5, 10, 15], [True] * 3)
     later = ([40, 60, 60], [True, False, False])          # two never got there in their 60 s
-    assert report.logrank_sooner(*sooner, *later) < 0.05
-    assert report.logrank_sooner(*later, *sooner) > 0.95
+    assert report_stats.logrank_sooner(*sooner, *later) < 0.05
+    assert report_stats.logrank_sooner(*later, *sooner) > 0.95
     # undefined log-rank (deterministic, identical; nobody reaching): the exact comparison
-    assert report.logrank_sooner([5, 5], [True, True], [9, 9], [True, True]) == 0.0
-    assert report.logrank_sooner([5, 5], [True, True], [5, 5], [True, True]) == 1.0
-    assert report.logrank_sooner([60, 60], [False, False], [60, 60], [False, False]) == 1.0
+    assert report_stats.logrank_sooner([5, 5], [True, True], [9, 9], [True, True]) == 0.0
+    assert report_stats.logrank_sooner([5, 5], [True, True], [5, 5], [True, True]) == 1.0
+    assert report_stats.logrank_sooner([60, 60], [False, False], [60, 60], [False, False]) == 1.0
 
 
 def recall_claim(**kw):
@@ -348,36 +353,36 @@ def recall_sweep(tmp_path):
         add_recall_trial(tmp_path, 'office', 'frontier', seed, r)
     for seed, r in enumerate(([0.2, 0.3, 0.4, 0.5, 0.6], [0.2, 0.35, 0.4, 0.55, 0.6], [0.25, 0.3, 0.45, 0.5, 0.65])):
         add_recall_trial(tmp_path, 'office', 'random_walk', seed, r)
-    return report.load_trials(str(tmp_path))
+    return report_trials.load_trials(str(tmp_path))
 
 
 def test_a_time_to_claim_is_a_log_rank_test_of_who_gets_there_first(tmp_path):
     trials = recall_sweep(tmp_path)
-    (c,) = report.claims(trials, recall_claim(time_to=90))
+    (c,) = report_claims.claims(trials, recall_claim(time_to=90))
     assert c['holds'] is True and c['p'] < 0.05 and c['unit'] == 's'
     assert c['metric'] == 'target_recall_10cm, time to 90 %'
     assert c['diff'] == pytest.approx(5.0 - 15.0)            # lower medians: 5 s against frontier's 15 s
     assert 'closest: frontier in office (-10.0 s)' in c['why']
-    (c,) = report.claims(trials, recall_claim(time_to=90, a='random_walk', against=['view_gain']))
+    (c,) = report_claims.claims(trials, recall_claim(time_to=90, a='random_walk', against=['view_gain']))
     assert c['holds'] is False and 'random_walk not significantly sooner than view_gain in office' in c['why']
 
 
 def test_an_at_claim_compares_the_curves_at_that_time(tmp_path):
     trials = recall_sweep(tmp_path)
-    (c,) = report.claims(trials, recall_claim(at=7.5))
+    (c,) = report_claims.claims(trials, recall_claim(at=7.5))
     # view_gain at 7.5 s: mean of (0.935, 0.88, 0.945) = 92.0 %; frontier: (0.7, 0.7, 0.675) = 69.17 %
     assert c['holds'] is True and c['unit'] == 'pp' and c['metric'] == 'target_recall_10cm @ 7.5 s'
     assert c['diff'] == pytest.approx(92.0 - 69.1667, abs=1e-3)
-    (c,) = report.claims(trials, recall_claim(at=25))          # the trials end at 20 s
+    (c,) = report_claims.claims(trials, recall_claim(at=25))          # the trials end at 20 s
     assert c['holds'] is None and 'office/view_gain has 0 ok trials' in c['why']
 
 
 def test_a_lower_claim_holds_for_the_strategy_that_falls_behind(tmp_path):
     trials = recall_sweep(tmp_path)
-    (c,) = report.claims(trials, recall_claim(at=10, direction='lower', a='random_walk',
+    (c,) = report_claims.claims(trials, recall_claim(at=10, direction='lower', a='random_walk',
                                               against=['view_gain', 'frontier']))
     assert c['holds'] is True and c['diff'] < 0
-    (c,) = report.claims(trials, recall_claim(at=10, direction='lower'))
+    (c,) = report_claims.claims(trials, recall_claim(at=10, direction='lower'))
     assert c['holds'] is False and 'view_gain not significantly below frontier in office' in c['why']
 
 
@@ -388,13 +393,13 @@ def test_a_gap_claim_tests_a_difference_of_differences(tmp_path):
         for strategy, values in cells.items():
             for seed, v in enumerate(values):
                 add_trial(tmp_path, world, strategy, seed, mesh_coverage=v)
-    trials = report.load_trials(str(tmp_path))
+    trials = report_trials.load_trials(str(tmp_path))
     claim = {'text': 'randomness helps more in the open', 'kind': 'gap', 'metric': 'mesh_coverage',
              'world': 'single_target', 'than_world': 'pillar_hall', 'a': 'frontier_random', 'b': 'frontier'}
-    (c,) = report.claims(trials, {'claims': [claim]})
+    (c,) = report_claims.claims(trials, {'claims': [claim]})
     assert c['holds'] is True and c['diff'] == pytest.approx(21.0 - 1.0)
     assert c['world'] == 'single_target vs pillar_hall'
-    (c,) = report.claims(trials, {'claims': [dict(claim, world='pillar_hall', than_world='single_target')]})
+    (c,) = report_claims.claims(trials, {'claims': [dict(claim, world='pillar_hall', than_world='single_target')]})
     assert c['holds'] is False
     assert 'the lead of frontier_random over frontier not significantly larger in pillar_hall than in ' \
            'single_target' in c['why']
@@ -412,7 +417,7 @@ def test_a_gap_claim_tests_a_difference_of_differences(tmp_path):
 def test_a_malformed_claim_is_refused_naming_it_and_the_key(tmp_path, keys, message):
     claim = dict(recall_claim(text='bad')['claims'][0], **keys)
     with pytest.raises(ValueError) as e:
-        report.claims(recall_sweep(tmp_path), {'claims': [claim]})
+        report_claims.claims(recall_sweep(tmp_path), {'claims': [claim]})
     assert message in str(e.value)
 
 
@@ -427,7 +432,7 @@ def add_curve_trial(root, world, strategy, seed, rows, **summary):
 
 def test_the_shipped_view_gain_claims_hold_on_a_sweep_that_bears_them_out(tmp_path):
     """New worlds where view_gain gets everything first and predefined least; no paper room."""
-    paper = report.load_paper(report.resources.config('view_gain_claims.yaml'))
+    paper = report_trials.load_paper(resources.config('view_gain_claims.yaml'))
     ramp = {'view_gain': 0.012, 'frontier': 0.005, 'frontier_random': 0.0045, 'random_walk': 0.004,
             'predefined': 0.003}                                      # recall per second
     for world in ('office', 'warehouse', 'pillar_hall'):
@@ -437,7 +442,7 @@ def test_the_shipped_view_gain_claims_hold_on_a_sweep_that_bears_them_out(tmp_pa
                 add_curve_trial(tmp_path, world, strategy, seed,
                                 {'target_recall_10cm': r, 'target_fscore_5cm': [0.9 * x for x in r]},
                                 mesh_coverage=0.5 if strategy == 'predefined' else 0.9 + 0.01 * seed)
-    result = {c['claim']: c for c in report.claims(report.load_trials(str(tmp_path)), paper)}
+    result = {c['claim']: c for c in report_claims.claims(report_trials.load_trials(str(tmp_path)), paper)}
     assert len(result) == 12
     for text, c in result.items():
         if 'paper rooms' in text or 'open room' in text:
@@ -451,7 +456,7 @@ def test_the_report_tests_the_claims_files_given_after_the_paper(tmp_path):
     claims_file = tmp_path / 'mine.yaml'
     claims_file.write_text('claims:\n  - {text: "view_gain first to 90", kind: best, metric: target_recall_10cm, '
                            'time_to: 90, worlds: [office], a: view_gain, against: [frontier, random_walk]}\n')
-    report.main([str(tmp_path), '--claims', str(claims_file)])
+    report_cli.main([str(tmp_path), '--claims', str(claims_file)])
     md = (tmp_path / 'table.md').read_text()
     line = next(x for x in md.splitlines() if x.startswith('| view_gain first to 90 |'))
     assert '| target_recall_10cm, time to 90 % | office | view_gain | frontier, random_walk | -10.0 s |' in line
@@ -467,12 +472,12 @@ def test_each_comparison_of_a_best_claim_is_listed_with_its_own_difference_and_p
                            'at: 10, worlds: [office], a: view_gain, against: [frontier, random_walk]}\n'
                            '  - {text: "frontier above at 10 s", kind: best, metric: target_recall_10cm, '
                            'at: 10, worlds: [office], a: frontier, against: [random_walk, view_gain]}\n')
-    (c, d) = report.claims(report.load_trials(str(tmp_path)), report.load_paper(str(claims_file)))
+    (c, d) = report_claims.claims(report_trials.load_trials(str(tmp_path)), report_trials.load_paper(str(claims_file)))
     assert [(t['b'], t['holds']) for t in c['tests']] == [('frontier', True), ('random_walk', True)]
     assert [(t['b'], t['holds']) for t in d['tests']] == [('random_walk', True), ('view_gain', False)]
     assert d['holds'] is False and d['p'] == max(t['p'] for t in d['tests'])
     assert c['tests'][0]['diff'] == pytest.approx(100 * (np.mean([0.95, 0.91, 0.96]) - np.mean([0.8, 0.8, 0.85])))
-    report.main([str(tmp_path), '--claims', str(claims_file)])
+    report_cli.main([str(tmp_path), '--claims', str(claims_file)])
     md = (tmp_path / 'table.md').read_text()
     section = md.split('## Every comparison of the claims that make several')[1].split('\n\n')[2]
     rows = section.splitlines()[2:]                          # under the header and its rule
@@ -485,22 +490,22 @@ def test_each_comparison_of_a_best_claim_is_listed_with_its_own_difference_and_p
 def test_a_best_claim_is_tested_in_the_worlds_a_sweep_has_and_stays_untestable_as_a_whole(tmp_path):
     """A variant run in one of a claim's worlds: its comparisons there are listed, the verdict is not given."""
     trials = recall_sweep(tmp_path)                          # office only
-    (c,) = report.claims(trials, recall_claim(time_to=90, worlds=['office', 'warehouse']))
+    (c,) = report_claims.claims(trials, recall_claim(time_to=90, worlds=['office', 'warehouse']))
     assert c['holds'] is None and c['world'] == 'office, warehouse'
     assert c['why'].startswith('not testable as a whole: no trials of warehouse; in office alone it holds: p = ')
     assert [(t['world'], t['b'], t['holds']) for t in c['tests']] == [('office', 'frontier', True),
                                                                       ('office', 'random_walk', True)]
-    (d,) = report.claims(trials, recall_claim(time_to=90, worlds=['office'], a='random_walk', against=['view_gain']))
-    (e,) = report.claims(trials, recall_claim(time_to=90, worlds=['warehouse', 'office'], a='random_walk',
+    (d,) = report_claims.claims(trials, recall_claim(time_to=90, worlds=['office'], a='random_walk', against=['view_gain']))
+    (e,) = report_claims.claims(trials, recall_claim(time_to=90, worlds=['warehouse', 'office'], a='random_walk',
                                               against=['view_gain']))
     assert e['holds'] is None and e['p'] == d['p'] and e['why'] == (
         'not testable as a whole: no trials of warehouse; in office alone it does not hold: ' + d['why'])
-    (f,) = report.claims(trials, recall_claim(worlds=['warehouse']))          # none of its worlds: as before
+    (f,) = report_claims.claims(trials, recall_claim(worlds=['warehouse']))          # none of its worlds: as before
     assert f['holds'] is None and f['tests'] == [] and f['why'].startswith('not testable: warehouse/view_gain')
     claims_file = tmp_path / 'mine.yaml'
     claims_file.write_text('claims:\n  - {text: "view_gain first to 90", kind: best, metric: target_recall_10cm, '
                            'time_to: 90, worlds: [office, warehouse], a: view_gain, against: [frontier, random_walk]}\n')
-    report.main([str(tmp_path), '--claims', str(claims_file)])
+    report_cli.main([str(tmp_path), '--claims', str(claims_file)])
     md = (tmp_path / 'table.md').read_text()
     assert '| view_gain first to 90 | office | view_gain | random_walk | ' in md.split('## Every comparison')[1]
 
@@ -509,7 +514,7 @@ def test_the_report_reads_other_sweeps_beside_its_own_and_refuses_a_trial_in_bot
     mine, theirs = tmp_path / 'new_worlds', tmp_path / 'reproduction'
     sweep(mine, {('office', 'frontier'): [0.8, 0.82]})
     sweep(theirs, {('single_target', 'frontier'): [0.9, 0.92]})
-    report.main([str(mine), '--with', str(theirs)])
+    report_cli.main([str(mine), '--with', str(theirs)])
     md = (mine / 'table.md').read_text()
     assert md.startswith('# Sweep report: new_worlds, with the trials of reproduction')
     assert '| frontier | 91.0 ± ' in md and '81.0 ± ' in md            # both worlds in one table
@@ -517,7 +522,7 @@ def test_the_report_reads_other_sweeps_beside_its_own_and_refuses_a_trial_in_bot
     assert (mine / 'curves_office.png').exists() and not (mine / 'curves_single_target.png').exists()
     sweep(theirs, {('office', 'frontier'): [0.7]})
     with pytest.raises(SystemExit) as e:
-        report.main([str(mine), '--with', str(theirs)])
+        report_cli.main([str(mine), '--with', str(theirs)])
     assert 'office/frontier/0 is in both %s and %s' % (mine, theirs) in str(e.value)
 
 
@@ -527,8 +532,8 @@ def test_a_variant_is_reported_against_the_baselines_of_another_sweep(tmp_path):
     sweep(study, {('pillar_hall', 'view_gain'): [0.9, 0.91], ('pillar_hall', 'random_walk'): [0.8, 0.82],
                   ('office', 'random_walk'): [0.7, 0.72]})
     with pytest.raises(SystemExit, match='pillar_hall/view_gain/0 is in both'):
-        report.main([str(variant), '--with', str(study)])
-    report.main([str(variant), '--with', str(study), '--with-strategies', 'random_walk', '--worlds', 'pillar_hall'])
+        report_cli.main([str(variant), '--with', str(study)])
+    report_cli.main([str(variant), '--with', str(study), '--with-strategies', 'random_walk', '--worlds', 'pillar_hall'])
     md = (variant / 'table.md').read_text()
     assert md.startswith('# Sweep report: pillar_hall_view_gain_low, with the trials of new_worlds '
                          '(of those: random_walk)')
@@ -536,6 +541,6 @@ def test_a_variant_is_reported_against_the_baselines_of_another_sweep(tmp_path):
     assert '| view_gain | 95.5 ± ' in md and '| random_walk | 81.0 ± ' in md   # the variant's, not the study's
     assert 'Parameter variant: 2 view_gain trials' in md and 'office' not in md.split('## The claims')[0]
     with pytest.raises(SystemExit, match='no trials of warehouse'):
-        report.main([str(variant), '--with', str(study), '--worlds', 'warehouse'])
+        report_cli.main([str(variant), '--with', str(study), '--worlds', 'warehouse'])
     with pytest.raises(SystemExit):
-        report.main([str(variant), '--with-strategies', 'random_walk'])     # filters nothing: refused
+        report_cli.main([str(variant), '--with-strategies', 'random_walk'])     # filters nothing: refused

@@ -5,8 +5,8 @@ import numpy as np
 import octomap
 import pytest
 
-from uav_explorer import scoring
-from uav_explorer.world import load_world
+from uav_explorer.evaluation import scoring
+from uav_explorer.core.world import load_world
 
 RES = 0.05
 

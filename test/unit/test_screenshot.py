@@ -6,9 +6,9 @@ import cv2
 import numpy as np
 import pytest
 
-from uav_explorer import mapviz, screenshot
+from uav_explorer.mapping import mapviz
 
-
+from uav_explorer.ros import screenshot
 def rviz_like(h=80, w=120, panel=30):
     """A light panel on the left, rviz's dark background elsewhere, a grey grid line."""
     img = np.full((h, w, 3), screenshot.RVIZ_BACKGROUND, np.uint8)

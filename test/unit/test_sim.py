@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from uav_explorer.sim.simulator import Simulator
-from uav_explorer.world import load_world
+from uav_explorer.core.world import load_world
 
 
 @pytest.fixture(scope='module')

@@ -10,8 +10,11 @@ import time
 
 import pytest
 
-from uav_explorer import sweep
-from uav_explorer.world import load_world
+from uav_explorer.study import sweep
+from uav_explorer.study.sweep import args as sweep_args
+from uav_explorer.study.sweep import progress as sweep_progress
+from uav_explorer.study.sweep import results as sweep_results
+from uav_explorer.core.world import load_world
 
 FAKE = textwrap.dedent('''\
     #!%s
@@ -59,7 +62,7 @@ def fake(tmp_path, monkeypatch):
 
 
 def args(out, *extra):
-    a = sweep.parser().parse_args(['--worlds', 'single_target', '--strategies', 'random_walk', 'frontier',
+    a = sweep_args.parser().parse_args(['--worlds', 'single_target', '--strategies', 'random_walk', 'frontier',
                                    '--seeds', '2', '--duration', '5', '--jobs', '2', '--out', str(out),
                                    '--no-report'] + list(extra))
     a.timeout = a.timeout or 60.0
@@ -72,7 +75,7 @@ def calls(fake):
 
 
 def test_plan_is_seed_major_so_a_partial_sweep_covers_every_cell():
-    trials = sweep.plan(['a', 'b'], ['x', 'y'], 2)
+    trials = sweep_args.plan(['a', 'b'], ['x', 'y'], 2)
     assert trials[:4] == [('a', 'x', 0), ('a', 'y', 0), ('b', 'x', 0), ('b', 'y', 0)]
     assert len(trials) == 8
 
@@ -86,7 +89,7 @@ def test_plan_is_seed_major_so_a_partial_sweep_covers_every_cell():
     (['--duration', '0'], 'duration'),
 ])
 def test_bad_settings_are_refused_before_anything_runs(fake, bad, expect):
-    a = sweep.parser().parse_args(['--out', str(fake / 'out')] + bad)
+    a = sweep_args.parser().parse_args(['--out', str(fake / 'out')] + bad)
     a.timeout = 10.0
     with pytest.raises(sweep.SweepError, match=expect):
         sweep.run(a)
@@ -119,7 +122,7 @@ def test_each_trial_has_its_own_master_and_a_rerun_runs_nothing(fake, capsys):
     first = calls(fake)
     assert len(first) == 4
     assert len({line.split()[2] for line in first}) == 4  # four masters
-    for w, s, seed in sweep.plan(['single_target'], ['random_walk', 'frontier'], 2):
+    for w, s, seed in sweep_args.plan(['single_target'], ['random_walk', 'frontier'], 2):
         assert json.load(open(out / w / s / str(seed) / 'summary.json'))['status'] == 'ok'
     assert sweep.run(args(out)) == 0
     assert calls(fake) == first  # nothing ran again
@@ -134,13 +137,17 @@ def test_each_trial_has_its_own_master_and_a_rerun_runs_nothing(fake, capsys):
 def test_brake_reaches_every_trial_and_is_a_setting_of_the_sweep(fake):
     out = fake / 'out'
     assert sweep.run(args(out)) == 0
-    assert {line.split()[-1] for line in calls(fake)} == {'brake=false'}   # the paper's law by default
+    assert {line.split()[-1] for line in calls(fake)} == {'brake=None'}    # not passed: each world's file says
     with pytest.raises(sweep.SweepError, match='other settings'):
         sweep.run(args(out, '--brake'))                                   # not mixed into one sweep
     braked = fake / 'braked'
     assert sweep.run(args(braked, '--brake')) == 0
     assert {line.split()[-1] for line in calls(fake)[4:]} == {'brake=true'}
     assert json.load(open(braked / 'sweep.json'))['settings']['brake'] is True
+    unbraked = fake / 'unbraked'
+    assert sweep.run(args(unbraked, '--brake', 'false')) == 0
+    assert {line.split()[-1] for line in calls(fake)[8:]} == {'brake=false'}
+    assert json.load(open(unbraked / 'sweep.json'))['settings']['brake'] is False
 
 
 VARIANT = 'frontier:\n  visit_radius: 0.3   # [m]\n'
@@ -153,7 +160,7 @@ def test_nbv_params_reach_every_trial_and_are_a_setting_of_the_sweep(fake, capsy
     assert sweep.run(args(out, '--nbv-params', str(variant))) == 0
     assert 'parameters of every trial from %s: {"frontier": {"visit_radius": 0.3}}' % variant \
         in capsys.readouterr().out
-    for w, s, seed in sweep.plan(['single_target'], ['random_walk', 'frontier'], 2):
+    for w, s, seed in sweep_args.plan(['single_target'], ['random_walk', 'frontier'], 2):
         assert json.load(open(out / w / s / str(seed) / 'summary.json'))['nbv_text'] == VARIANT
     assert json.load(open(out / 'sweep.json'))['settings']['nbv_params'] == {'frontier': {'visit_radius': 0.3}}
     with pytest.raises(sweep.SweepError, match='other settings'):
@@ -236,7 +243,7 @@ def test_ctrl_c_stops_only_its_own_trials_and_the_sweep_resumes(fake):
     out = fake / 'out'
     bystander = subprocess.Popen([sys.executable, '-c', 'import time; time.sleep(60)'])
     env = dict(os.environ, FAKE_MODE='hang')
-    cmd = [sys.executable, '-m', 'uav_explorer.sweep', '--worlds', 'single_target', '--strategies',
+    cmd = [sys.executable, '-m', 'uav_explorer.study.sweep', '--worlds', 'single_target', '--strategies',
            'random_walk', 'frontier', '--seeds', '1', '--duration', '5', '--jobs', '2', '--out', str(out),
            '--no-report']
     proc = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
@@ -265,22 +272,22 @@ def test_ctrl_c_stops_only_its_own_trials_and_the_sweep_resumes(fake):
 
 def test_progress_line_counts_and_eta():
     import io
-    p = sweep.Progress(10, io.StringIO())
+    p = sweep_progress.Progress(10, io.StringIO())
     line = p.line(done=3, failed=1, running=2, walls=[100.0, 200.0], jobs=2)
     # 4 of 10 ended; 6 left at a mean 150 s per trial, 2 at a time: 450 s
     assert '4/10 trials, 1 failed, 2 running' in line and 'ETA 7m30s' in line
     assert line.startswith('[' + '#' * 12 + '.' * 18 + ']')
     assert 'ETA ?' in p.line(0, 0, 2, [], 2)
-    assert sweep.fmt_time(3 * 3600 + 125) == '3h02m'
+    assert sweep_progress.fmt_time(3 * 3600 + 125) == '3h02m'
 
 
 def test_a_result_replaces_the_trial_folder_whole_and_unsafe_archives_are_refused(tmp_path):
     import io
     import tarfile
-    from uav_explorer import sweep_task
+    from uav_explorer.study.sweep import task as sweep_task
     out = tmp_path / 'out'
     out.mkdir()
-    t = sweep.Trial(str(out), 'single_target', 'frontier', 0, args(out))
+    t = sweep_results.Trial(str(out), 'single_target', 'frontier', 0, args(out))
     t.attempts = 1
     old = out / 'single_target' / 'frontier' / '0'
     old.mkdir(parents=True)
@@ -308,7 +315,7 @@ def test_a_result_replaces_the_trial_folder_whole_and_unsafe_archives_are_refuse
 def test_a_bad_archive_fails_only_its_trial_which_runs_again(fake, monkeypatch, capsys):
     import io
     import tarfile
-    from uav_explorer import sweep_task
+    from uav_explorer.study.sweep import task as sweep_task
     real, sent = sweep_task.pack, []
 
     def pack(folder):   # the first trial to end sends an archive that would write outside DIR
@@ -342,9 +349,9 @@ def test_a_trial_on_a_dask_worker_runs_in_the_environment_of_a_shell(fake, monke
 
 
 def test_the_version_sent_with_a_task_names_the_commit():
-    from uav_explorer import sweep_task
+    from uav_explorer.study.sweep import task as sweep_task
     import re
-    from uav_explorer import resources
+    from uav_explorer.core import resources
     v = sweep_task.package_version()
     xml = open(os.path.join(resources.package_dir(), 'package.xml')).read()
     assert v.split('+')[0] == re.search(r'<version>([^<]+)</version>', xml).group(1)
@@ -358,7 +365,7 @@ def test_a_sweep_killed_hard_leaves_no_trial_running(fake):
     # SIGTERM from the kernel (PR_SET_PDEATHSIG) and stops its roslaunch
     out = fake / 'out'
     env = dict(os.environ, FAKE_MODE='hang')
-    cmd = [sys.executable, '-m', 'uav_explorer.sweep', '--worlds', 'single_target', '--strategies',
+    cmd = [sys.executable, '-m', 'uav_explorer.study.sweep', '--worlds', 'single_target', '--strategies',
            'random_walk', 'frontier', '--seeds', '1', '--duration', '5', '--jobs', '2', '--out', str(out),
            '--no-report']
     proc = subprocess.Popen(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
@@ -410,14 +417,14 @@ def test_a_low_plane_variant_is_the_default_planes_and_one_at_half_a_metre(high)
     """config/variants/view_gain_low_plane_<H>m.yaml, the studies of view_gain's height band, is a valid
     --nbv-params in every world H m high and changes only what it says: a 0.5 m plane below the
     default ones."""
-    from uav_explorer import resources
-    from uav_explorer.view_gain import ViewGain
-    from uav_explorer.world import world_names
+    from uav_explorer.core import resources
+    from uav_explorer.planning.strategies.view_gain import ViewGain
+    from uav_explorer.core.world import world_names
     path = resources.config('variants/view_gain_low_plane_%dm.yaml' % high)
     worlds = [load_world(n) for n in world_names()]
     worlds = [w for w in worlds if float(w.bounds_max[2] - w.bounds_min[2]) == high]
     assert worlds
-    _text, tree = sweep.read_nbv_params(path, [w.path for w in worlds], ['view_gain'])
+    _text, tree = sweep_args.read_nbv_params(path, [w.path for w in worlds], ['view_gain'])
     assert set(tree) == {'view_gain'} and set(tree['view_gain']) == {'heights'}
     for w in worlds:
         default = ViewGain.world_heights(float(w.bounds_min[2]), float(w.bounds_max[2]))

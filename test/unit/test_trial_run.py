@@ -8,9 +8,11 @@ import time
 
 import pytest
 
-from uav_explorer import trial_run
-
-
+from uav_explorer.trial import args as trial_args
+from uav_explorer.trial import command as trial_command
+from uav_explorer.trial import launch_log as trial_launch_log
+from uav_explorer.trial import outcome as trial_outcome
+from uav_explorer.trial import processes as trial_processes
 @pytest.mark.parametrize('arg, expect', [
     ('duration:=-5', 'duration:=-5: must be > 0'),
     ('duration:=0', 'duration:=0: must be > 0'),
@@ -22,19 +24,19 @@ from uav_explorer import trial_run
     ('overwrite:=perhaps', 'overwrite:=perhaps: expected true or false'),
 ])
 def test_bad_arguments_are_refused_by_name(arg, expect):
-    with pytest.raises(trial_run.Refused, match=expect.replace('(', r'\(')):
-        trial_run.check_args(trial_run.parse_args([arg]))
+    with pytest.raises(trial_args.Refused, match=expect.replace('(', r'\(')):
+        trial_args.check_args(trial_args.parse_args([arg]))
 
 
 def test_good_arguments_pass_with_the_launch_defaults():
-    a = trial_run.check_args(trial_run.parse_args(['seed:=3', 'duration:=12.5', 'world:=office']))
+    a = trial_args.check_args(trial_args.parse_args(['seed:=3', 'duration:=12.5', 'world:=office']))
     assert (a['seed'], a['duration'], a['world'], a['strategy']) == ('3', '12.5', 'office', 'frontier_random')
-    with pytest.raises(trial_run.Refused, match='expected name:=value'):
-        trial_run.parse_args(['seed=3'])
+    with pytest.raises(trial_args.Refused, match='expected name:=value'):
+        trial_args.parse_args(['seed=3'])
 
 
 def watch(lines):
-    w = trial_run.Watch(io.BytesIO(''.join(lines).encode()), io.StringIO())
+    w = trial_launch_log.Watch(io.BytesIO(''.join(lines).encode()), io.StringIO())
     w.thread.join(5)
     return w
 
@@ -51,47 +53,47 @@ def test_the_first_required_death_is_the_one_named():
 def test_a_monitor_that_finished_cleanly_is_no_death_of_a_node():
     w = watch(['REQUIRED process [experiment_monitor-9] has died!\n', 'process has finished cleanly\n'])
     assert w.death == ('experiment_monitor', 0)
-    assert trial_run.verdict({'status': 'ok'}, w.death, False, 570.0) == (None, trial_run.EXIT_OK)
+    assert trial_outcome.verdict({'status': 'ok'}, w.death, False, 570.0) == (None, trial_outcome.EXIT_OK)
 
 
 def test_a_dead_node_turns_interrupted_into_a_named_failure():
     s = {'status': 'failed', 'reason': 'interrupted at t=16.75 s of 570 s', 'seed': 0}
-    fixed, code = trial_run.verdict(s, ('occupancy_grid', -9), False, 15.0)
-    assert code == trial_run.EXIT_FAILED
+    fixed, code = trial_outcome.verdict(s, ('occupancy_grid', -9), False, 15.0)
+    assert code == trial_outcome.EXIT_FAILED
     assert fixed['reason'] == 'occupancy_grid died (exit -9) at t=16.75 s of 570 s' and fixed['seed'] == 0
     # a stop asked for stays "interrupted"; a killed monitor leaves no summary: one is written
-    assert trial_run.verdict(s, None, True, 15.0) == (None, trial_run.EXIT_STOPPED)
-    fixed, code = trial_run.verdict(None, ('experiment_monitor', -9), False, 30.0)
-    assert code == trial_run.EXIT_FAILED and fixed['status'] == 'failed'
+    assert trial_outcome.verdict(s, None, True, 15.0) == (None, trial_outcome.EXIT_STOPPED)
+    fixed, code = trial_outcome.verdict(None, ('experiment_monitor', -9), False, 30.0)
+    assert code == trial_outcome.EXIT_FAILED and fixed['status'] == 'failed'
     assert fixed['reason'] == 'experiment_monitor died (exit -9) at t=30.00 s and wrote no summary'
     # a failure of the trial's own (a stall) keeps its reason and exits 1
     stall = {'status': 'failed', 'reason': 'no progress of sim time for 60 s'}
-    assert trial_run.verdict(stall, ('experiment_monitor', 0), False, 30.0) == (None, trial_run.EXIT_FAILED)
+    assert trial_outcome.verdict(stall, ('experiment_monitor', 0), False, 30.0) == (None, trial_outcome.EXIT_FAILED)
 
 
 def test_one_live_trial_owns_a_folder(tmp_path):
-    first = trial_run.Owner(str(tmp_path), overwrite=False)
-    with pytest.raises(trial_run.Refused, match='another trial is running into this folder \\(pid %d ' % os.getpid()):
-        trial_run.Owner(str(tmp_path), overwrite=False)
+    first = trial_command.Owner(str(tmp_path), overwrite=False)
+    with pytest.raises(trial_args.Refused, match='another trial is running into this folder \\(pid %d ' % os.getpid()):
+        trial_command.Owner(str(tmp_path), overwrite=False)
     first.release()
     (tmp_path / 'summary.json').write_text('{"status": "ok"}')
-    with pytest.raises(trial_run.Refused, match='already holds a complete trial'):
-        trial_run.Owner(str(tmp_path), overwrite=False)
-    trial_run.Owner(str(tmp_path), overwrite=True).release()
+    with pytest.raises(trial_args.Refused, match='already holds a complete trial'):
+        trial_command.Owner(str(tmp_path), overwrite=False)
+    trial_command.Owner(str(tmp_path), overwrite=True).release()
 
 
 def test_descendants_and_marks_find_the_whole_tree():
-    env = dict(os.environ, **{trial_run.MARK: 'test-%d' % os.getpid()})
+    env = dict(os.environ, **{trial_processes.MARK: 'test-%d' % os.getpid()})
     parent = subprocess.Popen([sys.executable, '-c', 'import subprocess, sys, time; '
                                'subprocess.Popen([sys.executable, "-c", "import time; time.sleep(60)"]); '
                                'time.sleep(60)'], env=env)
     try:
         deadline = time.monotonic() + 20
-        while len(trial_run.descendants(parent.pid)) < 1 and time.monotonic() < deadline:
+        while len(trial_processes.descendants(parent.pid)) < 1 and time.monotonic() < deadline:
             time.sleep(0.1)
-        kids = trial_run.descendants(parent.pid)
+        kids = trial_processes.descendants(parent.pid)
         assert len(kids) == 1
-        assert sorted(trial_run.marked('test-%d' % os.getpid())) == sorted([parent.pid] + kids)
+        assert sorted(trial_processes.marked('test-%d' % os.getpid())) == sorted([parent.pid] + kids)
     finally:
-        trial_run.kill_all([parent.pid] + trial_run.descendants(parent.pid), 9)
+        trial_processes.kill_all([parent.pid] + trial_processes.descendants(parent.pid), 9)
         parent.wait()

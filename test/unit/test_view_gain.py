@@ -4,10 +4,15 @@ import math
 import numpy as np
 import pytest
 
-from uav_explorer import lidar, nbv, params, registry
-from uav_explorer.explorer import Goal
-from uav_explorer.status import FREE, OCCUPIED, UNKNOWN
-from uav_explorer.view_gain import ViewGain, ray_gains
+from uav_explorer.core import lidar, params
+
+from uav_explorer.planning.view import CellMap, make_view
+
+from uav_explorer.components.nbv_planner import from_config
+from uav_explorer.planning import strategies
+from uav_explorer.planning.explorer import Goal
+from uav_explorer.core.status import FREE, OCCUPIED, UNKNOWN
+from uav_explorer.planning.strategies.view_gain import ViewGain, ray_gains
 
 CELL, REGION = 0.1, 0.5
 SHAPE_R = (12, 12, 4)  # Regions: a 6 x 6 x 2 m room
@@ -30,9 +35,9 @@ def room(fill=FREE):
 def view(cells, current=(2, 6, 1), yaw=0.0, passable=None):
     status = np.full(SHAPE_R, FREE, dtype=np.uint8)
     passable = np.ones(SHAPE_R, bool) if passable is None else passable
-    v = nbv.make_view(status, np.zeros(SHAPE_R, bool), passable, current, np.zeros(3), REGION,
+    v = make_view(status, np.zeros(SHAPE_R, bool), passable, current, np.zeros(3), REGION,
                       bounds=(np.zeros(3), np.array([6.0, 6.0, 2.0])), sensor=sensor(),
-                      cells=nbv.CellMap(cells, np.zeros(3), CELL), pose=(None, yaw))
+                      cells=CellMap(cells, np.zeros(3), CELL), pose=(None, yaw))
     return v
 
 
@@ -144,17 +149,17 @@ def test_ray_gains_stop_at_occupied_and_count_each_cell_once():
 def test_bad_parameters_are_refused_naming_the_key(single):
     rng = np.random.default_rng(0)
     with pytest.raises(params.ParamError, match='~view_gain/lam: must be >= 0'):
-        registry.from_config('view_gain', rng, single, lam=-1.0)
+        from_config('view_gain', rng, single, lam=-1.0)
     with pytest.raises(params.ParamError, match='~view_gain/yaws: must be >= 1'):
-        registry.from_config('view_gain', rng, single, yaws=0)
+        from_config('view_gain', rng, single, yaws=0)
     with pytest.raises(ValueError, match='~view_gain/heights: 6 m is outside the world single_target'):
-        registry.from_config('view_gain', rng, single, heights=[1.0, 6.0])
-    assert registry.from_config('view_gain', rng, single, heights=[1.0, 2.5]).heights == [1.0, 2.5]
+        from_config('view_gain', rng, single, heights=[1.0, 6.0])
+    assert from_config('view_gain', rng, single, heights=[1.0, 2.5]).heights == [1.0, 2.5]
 
 
 def test_unset_heights_are_every_metre_under_the_top(single):
     # the default: from 1 m to 1 m under the top, so a duck on the warehouse's 3 m shelf has its layers
-    assert registry.from_config('view_gain', np.random.default_rng(0), single).heights == [1.0, 2.0, 3.0, 4.0]
+    assert from_config('view_gain', np.random.default_rng(0), single).heights == [1.0, 2.0, 3.0, 4.0]
     for (floor, top), heights in (((0, 3), [1.0, 2.0]), ((0, 4), [1.0, 2.0, 3.0]), ((1, 6), [1.0, 2.0, 3.0, 4.0]),
                                   ((0, 1.5), [1.0])):
         assert ViewGain.world_heights(floor, top) == heights
@@ -162,6 +167,6 @@ def test_unset_heights_are_every_metre_under_the_top(single):
 
 def test_its_fallback_is_named_in_its_own_block(single):
     # nbv_planner builds this one in place of ~fallback when view_gain has no goal
-    assert registry.from_config('view_gain', np.random.default_rng(0), single).fallback_name == 'frontier'
-    assert registry.from_config('view_gain', np.random.default_rng(0), single,
+    assert from_config('view_gain', np.random.default_rng(0), single).fallback_name == 'frontier'
+    assert from_config('view_gain', np.random.default_rng(0), single,
                                 fallback='random_walk').fallback_name == 'random_walk'

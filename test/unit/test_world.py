@@ -4,8 +4,7 @@ import textwrap
 import numpy as np
 import pytest
 
-from uav_explorer import world
-
+from uav_explorer.core import world
 GOOD = """\
 name: t
 bounds: {min: [0, 0, 0], max: [10, 10, 5]}
@@ -131,3 +130,19 @@ def test_a_sized_mesh_may_be_yawed_and_size_is_its_own_extent(tmp_path):
     with pytest.raises(world.WorldError, match='roll and pitch in multiples of pi/2'):
         world.load_world(write(tmp_path, base + '{name: duck, mesh: duck.obj, position: [5, 5, 0], '
                                                 'rpy: [1.2, 0, 0.3], size: [1.65, 1.15, 1.54]}'))
+
+
+def test_a_world_says_whether_it_is_cluttered_and_without_the_key_its_obstacles_say_it(tmp_path):
+    from uav_explorer.core.world import WorldError, load_world
+    assert not load_world('single_target').cluttered and not load_world('multiple_targets').cluttered
+    assert all(load_world(w).cluttered for w in ('office', 'warehouse', 'pillar_hall', 'pillars_and_boxes'))
+    base = 'name: t\nbounds: {min: [0, 0, 0], max: [6, 6, 3]}\nstart: [1, 1, 0]\n'
+    crate = 'objects:\n  - {name: crate, box: {size: [1, 1, 1]}, position: [4, 4, 0]}\n'
+    duck = 'objects:\n  - {name: duck, box: {size: [1, 1, 1]}, position: [4, 4, 0], target: true}\n'
+    for text, want in ((base + crate, True), (base + duck, False), (base + 'cluttered: false\n' + crate, False),
+                       (base + 'cluttered: true\n' + duck, True)):
+        (tmp_path / 'w.yaml').write_text(text)
+        assert load_world(str(tmp_path / 'w.yaml')).cluttered is want, text
+    (tmp_path / 'w.yaml').write_text(base + 'cluttered: yes please\n')
+    with pytest.raises(WorldError, match='cluttered.*true or false'):
+        load_world(str(tmp_path / 'w.yaml'))

@@ -8,8 +8,7 @@ import math
 
 import numpy as np
 
-from uav_explorer import geometry
-
+from uav_explorer.core import geometry
 G = 9.81
 
 

@@ -7,8 +7,7 @@ import logging
 import numpy as np
 import pybullet
 
-from uav_explorer import resources
-
+from uav_explorer.core import resources
 LOG = logging.getLogger(__name__)
 
 #: base_link height above the floor when resting on the legs [m]
@@ -23,7 +22,7 @@ class PhysicsWorld:
     """A pybullet client holding one world and one quadrotor.
 
     Args:
-        world (uav_explorer.world.World): the validated world.
+        world (uav_explorer.core.world.World): the validated world.
         rate (float): physics rate [Hz].
         gui (bool): open pybullet's window instead of DIRECT mode.
     """

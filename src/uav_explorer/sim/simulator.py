@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 
-from uav_explorer import geometry, lidar
+from uav_explorer.core import geometry, lidar
 from uav_explorer.sim.flight import Command, FlightController
 from uav_explorer.sim.physics import PhysicsWorld
 
@@ -43,7 +43,7 @@ class Simulator:
     """Quadrotor + LIDAR in a world.
 
     Args:
-        world (uav_explorer.world.World): validated world.
+        world (uav_explorer.core.world.World): validated world.
         seed (int): seeds the range noise.
         physics_rate (float): [Hz]; state_rate and scan rate must divide it.
         state_rate (float): [Hz] of ground_truth/state and /tf.

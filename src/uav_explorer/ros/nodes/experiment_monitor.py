@@ -1,0 +1,170 @@
+"""The `experiment_monitor` node: records a trial and ends it at `duration` of sim time.
+
+An adapter of uav_explorer.components.experiment_monitor.Recorder: the trial's topics in, the save
+request to octomap_server at the end, the trial directory out."""
+import json
+import os
+import time
+
+import rospy
+from nav_msgs.msg import Odometry
+from sensor_msgs.msg import PointCloud2
+
+from uav_explorer.components import config
+from uav_explorer.components.experiment_monitor import (PARAMS, Recorder, cluttered_settings, variant_settings,
+                                                        versions)
+from uav_explorer.evaluation import trial_dir
+from uav_explorer.msg import Collision, Counter, Coverage
+from uav_explorer.ros import conversions
+from uav_explorer.ros.common import Acknowledger, call_service, fatal, init_node, load_world_or_exit, read_params
+from uav_explorer.srv import SaveMap
+
+
+class ExperimentMonitor:
+    """Writes the trial directory (summary.json, coverage.csv, map.bt, overview.png, reconstruction.ply,
+    targets/<name>.ply) and stops the trial.
+
+    It is `required` in experiment.launch: when it exits, roslaunch ends every node. At sim time
+    `~duration` (when occupancy_grid's coverage has reached it) it asks octomap_server to save
+    map.bt once every cloud up to that time is in, then the Recorder scores that file against the
+    world's true surfaces and writes the files atomically, and the node exits. A trial that cannot
+    finish (no progress of sim time for ~stall_timeout wall seconds, a failed save, Ctrl-C) writes
+    summary.json with status "failed" and the reason — never a half file.
+
+    ROS Parameters: uav_explorer.components.experiment_monitor.PARAMS; the defaults are
+        config/experiment_monitor.yaml's (docs/nodes.md).
+
+    Subscribed Topics:
+        coverage (uav_explorer/Coverage); collisions (uav_explorer/Collision);
+        ground_truth/state (nav_msgs/Odometry); octomap_point_cloud_centers (sensor_msgs/PointCloud2);
+        replans (uav_explorer/Counter).
+
+    Services Called:
+        octomap_server/save_map (uav_explorer/SaveMap).
+    """
+
+    def __init__(self):
+        P = read_params(PARAMS)
+        self.world = load_world_or_exit(P['world'])
+        out = os.path.abspath(os.path.expanduser(P['out']))
+        self.duration = P['duration']
+        info = {'world': self.world.name, 'world_file': self.world.path, 'strategy': P['strategy'],
+                'seed': P['seed'], 'duration': self.duration, 'versions': versions()}
+        try:
+            brake = config.brake_value(P['brake'])
+        except ValueError as e:
+            fatal(str(e))
+        info.update(cluttered_settings(rospy.get_param, P['strategy'], self.world, brake))
+        try:
+            info.update(variant_settings(P['nbv_params']))
+        except ValueError as e:
+            fatal(str(e))
+        self.stall_timeout = P['stall_timeout']
+        self.service_timeout = P['service_timeout']
+        self.save_timeout = P['save_timeout']
+        try:
+            self.recorder = Recorder(P, self.world, out, info, say=rospy.loginfo)
+        except (trial_dir.TrialExists, OSError) as e:
+            fatal('out: %s' % e)
+        self.out = out
+        subs = [rospy.Subscriber('coverage', Coverage, self.on_coverage, queue_size=None),
+                rospy.Subscriber('collisions', Collision, self.on_collision, queue_size=None),
+                rospy.Subscriber('ground_truth/state', Odometry, self.on_state, queue_size=None),
+                rospy.Subscriber('octomap_point_cloud_centers', PointCloud2, self.on_centers, queue_size=None),
+                rospy.Subscriber('replans', Counter, self.on_replans, queue_size=None)]
+        # Listed in the sim's ~wait_for only so that the sim starts after every subscription here is
+        # connected (no early row is lost); unclocked, it never holds the sim back after that.
+        Acknowledger(subs, clocked=False)
+        rospy.on_shutdown(self.on_shutdown)
+
+    def on_state(self, msg):
+        self.recorder.on_state(conversions.stamp_ns(msg.header.stamp), conversions.odometry_position(msg))
+
+    def on_collision(self, msg):
+        p = msg.position
+        self.recorder.on_collision(conversions.stamp_ns(msg.header.stamp), msg.count, msg.other, (p.x, p.y, p.z))
+
+    def on_replans(self, msg):
+        self.recorder.on_replans(conversions.stamp_ns(msg.header.stamp), msg.count)
+
+    def on_centers(self, msg):
+        try:
+            centers, _ = conversions.cloud_arrays(msg)
+        except ValueError as e:
+            rospy.logwarn_throttle(5.0, 'experiment_monitor: occupied_cells skipped: %s' % e)
+            return
+        self.recorder.on_centers(conversions.stamp_ns(msg.header.stamp), centers)
+
+    def on_coverage(self, msg):
+        self.recorder.on_coverage(conversions.stamp_ns(msg.header.stamp), msg.mesh_coverage, msg.cell_coverage)
+
+    def run(self):
+        """Waits for the end of the trial (or a stall), then writes the results and exits."""
+        while not rospy.is_shutdown():
+            # occupancy_grid has covered the whole trial; octomap_server (which may lag) is
+            # waited for by save_map itself
+            done = self.recorder.covered_to_end()
+            with self.recorder.lock:
+                stamp, when = self.recorder.last_progress
+            if done:
+                self.finish()
+                return
+            if time.monotonic() - when > self.stall_timeout:
+                self.fail('no progress of sim time for %.0f s (stuck at t=%.2f s)'
+                          % (self.stall_timeout, stamp * 1e-9))
+                return
+            time.sleep(0.1)
+
+    def path_length_at_end(self):
+        """[m] the path length over the states stamped up to `duration`. This node is not clocked,
+        so the sim's last states may still be on their way when the coverage has reached the end:
+        it waits for them (up to ~service_timeout of wall time) rather than take the running sum of
+        whatever has arrived, which made the last bits of the summary's path_length_m depend on the
+        machine's timing."""
+        deadline = time.monotonic() + self.service_timeout
+        while not rospy.is_shutdown():
+            arrived = self.recorder.states_to_end()
+            if arrived or time.monotonic() > deadline:
+                if not arrived:
+                    rospy.logwarn('experiment_monitor: the state at t=%.2f s did not come; path length '
+                                  'up to the last one', self.duration)
+                return self.recorder.path_length_at_end()
+            time.sleep(0.01)
+        return self.recorder.path_length
+
+    def finish(self):
+        wall = self.recorder.wall()
+        path = os.path.join(self.out, 'map.bt')
+        try:
+            rospy.wait_for_service('octomap_server/save_map', self.service_timeout)
+            resp = call_service(rospy.ServiceProxy('octomap_server/save_map', SaveMap), self.save_timeout, path,
+                                conversions.to_stamp(self.recorder.end_ns))
+        except (rospy.ROSException, rospy.ServiceException) as e:
+            return self.fail('could not ask octomap_server to save the map: %s' % e)
+        if not resp.success:
+            full = trial_dir.DISK_FULL if resp.message.startswith(trial_dir.DISK_FULL) else ''
+            return self.fail('%soctomap_server could not save the map: %s' % (full, resp.message[len(full):]))
+        status, reason = self.recorder.finish(path, wall, self.path_length_at_end())
+        self.said(status, reason)
+        rospy.signal_shutdown('trial complete')
+
+    def fail(self, reason):
+        rospy.logerr('experiment_monitor: trial failed: %s', reason)
+        self.said(*self.recorder.fail(reason))
+        rospy.signal_shutdown('trial failed')
+
+    def said(self, status, reason):
+        if status is None:
+            return
+        rospy.loginfo('experiment_monitor: %s; results in %s', status, self.out)
+        print('TRIAL %s %s' % (status.upper(), json.dumps(self.recorder.summary)), flush=True)
+
+    def on_shutdown(self):
+        if not self.recorder.finished:
+            t = self.recorder.last_progress[0] * 1e-9
+            self.fail('interrupted at t=%.2f s of %.0f s' % (t, self.duration))
+
+
+def main():
+    init_node('experiment_monitor')
+    ExperimentMonitor().run()

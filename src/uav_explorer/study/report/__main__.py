@@ -1,0 +1,3 @@
+from uav_explorer.study.report.cli import main
+
+main()

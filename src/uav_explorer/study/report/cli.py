@@ -1,0 +1,99 @@
+"""The sweep report: ``python -m uav_explorer.study.report DIR``. ROS-free.
+
+:func:`write_report` turns a sweep directory DIR into::
+
+    DIR/table.md                     the tables and claims, for a human
+    DIR/table.csv                    world,strategy,metric,n,mean,ci95,paper - one row per cell and metric
+    DIR/curves_<world>.png           mesh coverage vs sim time (the paper's Fig. 6), mean and 95 % CI band
+    DIR/completeness_<world>.png     target and surface completeness vs sim time, the same way
+                                     (both drawn by :mod:`uav_explorer.study.report.curves`)
+
+Conventions: fractions in percent, differences in percentage points (pp); 95 % intervals (Student t
+over seeds for a mean, a percentile bootstrap for a difference of means); a claim holds when its
+one-sided test gives p < :data:`uav_explorer.study.report.claims.ALPHA`."""
+import argparse
+import logging
+import os
+
+from uav_explorer.core.files import write_atomic
+from uav_explorer.evaluation.trial_dir import no_trials
+from uav_explorer.study.report import curves
+from uav_explorer.study.report.claims import claims
+from uav_explorer.study.report.markdown import markdown, over_time_markdown, time_to_markdown
+from uav_explorer.study.report.tables import OVER_TIME_METRICS, cell_curves, csv_text, table
+from uav_explorer.study.report.trials import PAPER_FILE, layout, load_paper, load_sweeps
+
+
+def write_report(out_dir, paper_path=None, claim_paths=(), others=(), worlds=None, other_strategies=None):
+    """Writes table.md, table.csv and the figures of a sweep directory, each atomically.
+
+    Args:
+        out_dir (str): the sweep directory.
+        paper_path (str or None): the paper file; None for config/paper_table2.yaml.
+        claim_paths (iterable of str): more claims files (the paper file's format; their ``table2`` is
+            not read), tested after the paper's claims, e.g. config/view_gain_claims.yaml.
+        others (iterable of str): other sweep directories whose trials enter the tables and claims
+            beside out_dir's (read only; the report is written into out_dir, with figures of the
+            worlds out_dir has).
+        worlds, other_strategies: filters, as :func:`load_sweeps`.
+
+    Returns:
+        list of str: the paths written.
+
+    Raises:
+        ValueError: no trials under out_dir, a malformed summary.json or paper file.
+        OSError: a file cannot be read or written.
+    """
+    trials = load_sweeps(out_dir, others, worlds, other_strategies)
+    if not trials:
+        raise ValueError(no_trials(out_dir) if worlds is None else
+                         'no trials of %s under %s' % (', '.join(worlds), ', '.join((out_dir,) + tuple(others))))
+    paper = load_paper(paper_path)
+    paper = dict(paper, claims=list(paper['claims']) + [c for path in claim_paths for c in load_paper(path)['claims']])
+    rows = table(trials, paper)
+    paths = []
+    md = (markdown(out_dir, trials, rows, claims(trials, paper), others, other_strategies)
+          + '\n'.join(over_time_markdown(trials, metrics=OVER_TIME_METRICS, paper=paper)
+                      + time_to_markdown(trials, paper=paper)) + '\n')
+    for name, text in (('table.md', md),
+                       ('table.csv', csv_text(rows))):
+        paths.append(os.path.join(out_dir, name))
+        write_atomic(paths[-1], text)
+    worlds, strategies = layout(trials, paper)
+    own = {t['world'] for t in trials if t['sweep'] == out_dir}
+    for world in (w for w in worlds if w in own):  # another sweep's worlds have their figures there
+        paths += curves.plot_world({s: cell_curves(trials, world, s) for s in strategies}, world, out_dir, strategies)
+    return paths
+
+
+def main(argv=None):
+    """``python -m uav_explorer.study.report DIR [--paper FILE]``: writes the report, prints the paths."""
+    parser = argparse.ArgumentParser(prog='python -m uav_explorer.study.report',
+                                     description='Tables, claims and coverage curves of a sweep directory.')
+    parser.add_argument('dir', metavar='DIR', help='the sweep: DIR/<world>/<strategy>/<seed>/summary.json')
+    parser.add_argument('--paper', metavar='FILE', help="paper cells and claims (default: the package's config/%s)"
+                        % PAPER_FILE)
+    parser.add_argument('--claims', metavar='FILE', action='append', default=[],
+                        help='more claims to test, in the paper file\'s format (repeatable; e.g. the package\'s '
+                        'config/view_gain_claims.yaml)')
+    parser.add_argument('--with', dest='others', metavar='DIR', action='append', default=[],
+                        help='another sweep whose trials enter the tables and claims beside DIR\'s, read only '
+                        '(repeatable; e.g. docs/reproduction for the paper\'s rooms)')
+    parser.add_argument('--worlds', nargs='+', metavar='WORLD',
+                        help='only these worlds\' trials (of DIR and of the --with sweeps)')
+    parser.add_argument('--with-strategies', nargs='+', metavar='STRATEGY',
+                        help='of the --with sweeps, only these strategies\' trials: the baselines, beside a '
+                        'parameter variant in DIR (sweep --nbv-params) of a strategy they also hold')
+    args = parser.parse_args(argv)
+    if args.with_strategies and not args.others:
+        parser.error('--with-strategies filters the --with sweeps: give at least one --with DIR')
+    logging.basicConfig(level=logging.WARNING, format='%(levelname)s %(name)s: %(message)s')
+    for folder in [args.dir] + args.others:
+        if not os.path.isdir(folder):
+            raise SystemExit('report: %s is not a directory' % folder)
+    try:
+        paths = write_report(args.dir, args.paper, args.claims, args.others, args.worlds, args.with_strategies)
+    except (OSError, ValueError) as e:
+        raise SystemExit('report: %s' % e) from None
+    for path in paths:
+        print(path)

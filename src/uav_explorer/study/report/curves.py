@@ -1,0 +1,147 @@
+"""Coverage curves of a sweep's trials (the paper's Fig. 6): reading coverage.csv, the mean and 95 %
+confidence band over seeds, the figures. ROS-free (numpy, scipy, matplotlib with the Agg backend)."""
+import csv
+import io
+import logging
+import math
+import os
+
+import matplotlib
+matplotlib.use('Agg')  # sweeps run headless; must precede the pyplot import
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from scipy import stats  # noqa: E402
+
+from uav_explorer.evaluation.trial_dir import write_atomic  # noqa: E402
+
+LOG = logging.getLogger(__name__)
+
+#: [s] the time step curves are interpolated onto.
+CURVE_STEP = 1.0
+#: the metrics a curve holds by default (percent).
+METRICS = ('mesh_coverage', 'target_completeness', 'surface_completeness')
+
+
+def load_curve(trial_dir, metrics=METRICS):
+    """A trial's coverage.csv as arrays; empty values count as 0.
+
+    Returns:
+        tuple or None: (t (T,) sim time [s], {metric: (T,) percent}), sorted by t; None (with a
+        warning) when the file is missing, empty or lacks a column.
+    """
+    path = os.path.join(trial_dir, 'coverage.csv')
+    try:
+        with open(path, newline='') as f:
+            rows = list(csv.DictReader(f))
+        cols = {k: np.array([float(r[k] or 0) for r in rows]) for k in ('t',) + tuple(metrics)}
+    except (OSError, KeyError, ValueError, TypeError) as e:
+        LOG.warning('%s: no usable curve (%s: %s)', path, type(e).__name__, e)
+        return None
+    if not rows:
+        LOG.warning('%s: no rows', path)
+        return None
+    order = np.argsort(cols['t'], kind='stable')
+    return cols.pop('t')[order], {k: 100.0 * v[order] for k, v in cols.items()}
+
+
+def band(curves, grid, metric):
+    """Mean and 95 % CI half-width (None for one curve) over curves interpolated onto grid."""
+    y = np.array([np.interp(grid, t, c[metric]) for t, c in curves])
+    if len(y) < 2:
+        return y[0], None
+    return y.mean(axis=0), stats.t.ppf(0.975, len(y) - 1) * y.std(axis=0, ddof=1) / math.sqrt(len(y))
+
+
+def plot_world(curves, world, out_dir, strategies):
+    """Writes curves_<world>.png and completeness_<world>.png (mean line, 95 % CI band over seeds).
+
+    Every curve is interpolated onto a grid every :data:`CURVE_STEP` s up to the end of the world's
+    shortest trial, so every mean is over the same seeds at every time.
+
+    Args:
+        curves (dict): strategy -> list of :func:`load_curve` results (the world's ok trials).
+        world (str): the world's name, for the title and the file names.
+        out_dir (str): where the figures go.
+        strategies (list of str): the order of strategies, which fixes their colours across figures.
+
+    Returns:
+        list of str: the paths written; empty when there is no curve.
+    """
+    curves = {s: c for s, c in curves.items() if c}
+    if not curves:
+        LOG.warning('%s: no ok trial with a coverage.csv, no figures', world)
+        return []
+    end = min(t[-1] for cs in curves.values() for t, _ in cs)
+    grid = np.arange(0.0, end + 1e-9, CURVE_STEP)
+    counts = sorted({len(c) for c in curves.values()})
+    seeds = '%d seed%s' % (counts[0], '' if counts == [1] else 's') if len(counts) == 1 \
+        else '%d–%d seeds' % (counts[0], counts[-1])
+    paths = []
+    for name, metrics in (('curves', ('mesh_coverage',)),
+                          ('completeness', ('target_completeness', 'surface_completeness'))):
+        fig, axes = plt.subplots(1, len(metrics), figsize=(6.5 * len(metrics), 4.5), squeeze=False)
+        try:
+            for ax, metric in zip(axes[0], metrics):
+                for s, cs in curves.items():
+                    colour = 'C%d' % (strategies.index(s) % 10)
+                    mean, half = band(cs, grid, metric)
+                    ax.plot(grid, mean, color=colour, label='%s (n=%d)' % (s, len(cs)))
+                    if half is not None:   # a fraction's band ends at 0 and 100 %
+                        ax.fill_between(grid, np.clip(mean - half, 0, 100), np.clip(mean + half, 0, 100),
+                                        color=colour, alpha=0.2, linewidth=0)
+                ax.set_xlabel('sim time [s]')
+                ax.set_ylabel('%s [%%]' % metric.replace('_', ' '))
+                ax.set_xlim(0.0, max(grid[-1], CURVE_STEP))
+                ax.grid(alpha=0.3)
+                ax.legend(loc='lower right')
+            what = 'mesh coverage' if name == 'curves' else 'target and surface completeness'
+            fig.suptitle('%s: %s vs sim time, mean and 95 %% CI over %s' % (world, what, seeds))
+            fig.tight_layout()
+            buf = io.BytesIO()
+            fig.savefig(buf, format='png', dpi=110)
+        finally:
+            plt.close(fig)
+        path = os.path.join(out_dir, '%s_%s.png' % (name, world))
+        write_atomic(path, buf.getvalue())
+        paths.append(path)
+    return paths
+
+
+def at_times(curves, metric, times):
+    """Mean and 95 % CI half-width of metric at the given sim times and at the shortest curve's end.
+
+    Returns:
+        list of (time, mean, half_width or None): percent; only times every curve reaches.
+    """
+    end = min(t[-1] for t, _ in curves)
+    grid = np.array([x for x in times if x < end] + [end])
+    mean, half = band(curves, grid, metric)
+    return list(zip(grid, mean, [None] * len(grid) if half is None else half))
+
+
+def columns(trial_dir):
+    """The column names of a trial's coverage.csv (empty when it is missing or empty)."""
+    try:
+        with open(os.path.join(trial_dir, 'coverage.csv'), newline='') as f:
+            return next(csv.reader(f), [])
+    except OSError:
+        return []
+
+
+def time_to(curve, metric, level):
+    """When a curve first reaches a level: the sim time of the first coverage.csv row at or above it.
+
+    Args:
+        curve (tuple): a :func:`load_curve` result.
+        metric (str): a metric of the curve.
+        level (float): [%] the level.
+
+    Returns:
+        tuple: (time [s], reached bool); a curve that never reaches the level gives its end and
+        False (right-censored: the time is a lower bound).
+    """
+    t, values = curve
+    above = np.flatnonzero(values[metric] >= level)
+    if len(above):
+        return float(t[above[0]]), True
+    return float(t[-1]), False

@@ -1,0 +1,3 @@
+from uav_explorer.study.sweep.run import main
+
+main()

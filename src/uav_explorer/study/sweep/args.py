@@ -1,0 +1,144 @@
+"""A sweep's settings, checked before anything runs: worlds, strategies, seeds, the sweep directory, a
+parameter variant (``--nbv-params``). ROS-free."""
+import argparse
+import json
+import os
+import tempfile
+
+import yaml
+
+from uav_explorer.core.world import WorldError, load_world, world_names
+from uav_explorer.evaluation import trial_dir
+from uav_explorer.planning import strategies
+
+
+class SweepError(ValueError):
+    """The sweep was refused before anything ran; the message says why."""
+
+
+def world_key(world):
+    """The folder name of a world: its name, or a world file's name without .yaml."""
+    return os.path.splitext(os.path.basename(world))[0]
+
+
+def trial_path(out, world, strategy, seed):
+    return os.path.join(out, world_key(world), strategy, str(seed))
+
+
+def plan(worlds, strategies, seeds):
+    """The trials of a sweep, in the order they run: seed-major, so a partial sweep covers every cell."""
+    return [(w, s, seed) for seed in range(seeds) for w in worlds for s in strategies]
+
+
+def check_args(a):
+    """Refuses bad settings before anything runs.
+
+    Raises:
+        SweepError: an unknown world or strategy (with the valid names), seeds/jobs/duration out of
+            range, an unwritable DIR, or a DIR holding trials of other settings.
+    """
+    for w in a.worlds:
+        try:
+            load_world(w)
+        except WorldError as e:
+            raise SweepError('--worlds: %s' % e)
+        except (OSError, ValueError) as e:
+            raise SweepError('--worlds: unknown world %r (%s); valid names: %s'
+                             % (w, e, ', '.join(world_names())))
+    bad = [s for s in a.strategies if s not in strategies.names() and ':' not in s]
+    if bad:
+        raise SweepError('--strategies: unknown strategy %s; valid names: %s'
+                         % (', '.join(repr(s) for s in bad), ', '.join(strategies.names())))
+    if len(set(a.worlds)) != len(a.worlds) or len(set(a.strategies)) != len(a.strategies):
+        raise SweepError('--worlds/--strategies: a name is given twice')
+    if a.seeds <= 0:
+        raise SweepError('--seeds must be a positive number of seeds (0 .. N-1 are run), got %d' % a.seeds)
+    if a.jobs <= 0:
+        raise SweepError('--jobs must be at least 1, got %d' % a.jobs)
+    if not a.duration > 0:
+        raise SweepError('--duration must be a positive number of sim seconds, got %g' % a.duration)
+    try:
+        os.makedirs(a.out, exist_ok=True)
+        tempfile.NamedTemporaryFile(dir=a.out, prefix='.probe-').close()
+    except OSError as e:
+        raise SweepError('--out %s is not a writable directory: %s' % (a.out, e.strerror or e))
+    if a.nbv_params:
+        a.nbv_text, a.nbv_tree = read_nbv_params(a.nbv_params, a.worlds, a.strategies)
+    settings = settings_of(a)
+    recorded = trial_dir.read_json(os.path.join(a.out, 'sweep.json'))
+    if recorded is not None and recorded.get('settings') != settings:
+        raise SweepError('--out %s holds a sweep of other settings (%s); these are %s: use another DIR'
+                         % (a.out, json.dumps(recorded.get('settings')), json.dumps(settings)))
+    for root, _dirs, files in os.walk(a.out):
+        if 'summary.json' in files:
+            s = trial_dir.read_summary(root)
+            if s is not None and s.get('status') == 'ok' and not same_duration(s, a.duration):
+                raise SweepError('--out %s holds a trial of duration %s s (%s), not %g s: use another DIR'
+                                 % (a.out, s.get('duration'), root, a.duration))
+
+
+def read_nbv_params(path, worlds, names):
+    """The text and the mapping of ``--nbv-params FILE``, checked before anything runs as nbv_planner
+    would check them in every trial (uav_explorer.components.nbv_planner.read_variant).
+
+    Raises:
+        SweepError: naming the file and the key.
+    """
+    from uav_explorer.components.nbv_planner import read_variant
+    try:
+        return read_variant(path, worlds, names, world_key)
+    except ValueError as e:
+        raise SweepError('--nbv-params %s' % e)
+
+
+def settings_of(a):
+    """The settings that make two trials of the same world, strategy and seed comparable (sweep.json)."""
+    settings = {'duration': float(a.duration), 'record': bool(a.record)}
+    if a.brake != 'auto':  # only when set, so a sweep made before the option resumes with its settings
+        settings['brake'] = a.brake == 'true'
+    if getattr(a, 'nbv_params', None):  # the parameters themselves: the file may change or move
+        settings['nbv_params'] = a.nbv_tree
+    return settings
+
+
+def same_duration(summary, duration):
+    return float(summary.get('duration', -1)) == float(duration)
+
+
+def is_done(summary, duration):
+    """Whether a trial's summary (or None) is a complete trial of this duration."""
+    return bool(summary) and summary.get('status') == 'ok' and same_duration(summary, duration)
+
+
+def parser():
+    ap = argparse.ArgumentParser(prog='sweep', description=__doc__.split('\n\n')[0],
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument('--worlds', nargs='+', default=['single_target', 'multiple_targets'],
+                    help='world names (or world YAML paths), space- or comma-separated')
+    ap.add_argument('--strategies', nargs='+', default=list(strategies.names()), help='space- or comma-separated')
+    ap.add_argument('--seeds', type=int, default=10, help='N: seeds 0 .. N-1')
+    ap.add_argument('--duration', type=float, default=570.0, help='[s] of sim time per trial')
+    ap.add_argument('--jobs', type=int, default=2,
+                    help='trials at a time on the embedded local cluster (with --scheduler: the workers decide)')
+    where = ap.add_mutually_exclusive_group()
+    where.add_argument('--scheduler', metavar='tcp://HOST:PORT',
+                       help='run the trials on this Dask scheduler\'s workers (dask worker ... --resources trial=N)')
+    where.add_argument('--scheduler-file', metavar='FILE', help='the same, with the scheduler named in FILE '
+                       '(dask scheduler --scheduler-file FILE)')
+    ap.add_argument('--worker-wait', type=float, default=30.0,
+                    help='[s] to wait for a worker offering the resource trial before giving up')
+    ap.add_argument('--out', required=True, help='the sweep directory (trials, logs, report)')
+    ap.add_argument('--retries', type=int, default=1, help='runs more of a failed trial')
+    ap.add_argument('--timeout', type=float, default=None, help='[s] wall per trial (default 2 x duration + 600)')
+    ap.add_argument('--record', action='store_true', help='record run.bag in every trial')
+    ap.add_argument('--brake', nargs='?', const='true', default='auto', choices=('auto', 'true', 'false'),
+                    help="the settings for cluttered worlds in every trial (experiment.launch brake:=): the "
+                    "controller hovers before a turn-back near an obstacle, Unknown Cells beside Occupied ones "
+                    "keep the planner away, and a frontier arrived at counts as visited. auto (the default): "
+                    "as each world's file says; --brake alone: true")
+    ap.add_argument('--nbv-params', metavar='FILE',
+                    help="a YAML file of nbv_planner parameters loaded over config/nbv_planner.yaml in every "
+                    "trial (experiment.launch nbv_params:=, say a strategy's block): a study of a parameter "
+                    "variant; checked before anything runs, and kept in sweep.json")
+    ap.add_argument('--no-report', action='store_true', help='do not write the report at the end')
+    return ap

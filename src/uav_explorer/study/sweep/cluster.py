@@ -1,0 +1,100 @@
+"""The Dask cluster a sweep's trials run on: an embedded local one or a running scheduler's workers. ROS-free."""
+import os
+import time
+
+import yaml
+
+from uav_explorer.core import resources
+from uav_explorer.study.sweep.args import SweepError
+
+
+#: [s] to reach a scheduler given with --scheduler / --scheduler-file
+CONNECT_TIMEOUT = 10
+
+
+#: [s] for the running trials to stop after Ctrl-C (each stops its roslaunch) before they are cancelled
+STOP_WAIT = 60.0
+
+
+class Cluster:
+    """The Dask cluster trials run on: an embedded local one (``--jobs J``: J trials at once) or a
+    running one (``--scheduler`` / ``--scheduler-file``), whose workers offer the resource ``trial``.
+
+    Raises (from the constructor):
+        SweepError: the scheduler cannot be reached within CONNECT_TIMEOUT (naming the address), or
+            no worker offering ``trial`` joins within ``--worker-wait`` seconds.
+    """
+
+    def __init__(self, a):
+        import logging
+        from distributed import Client
+        logging.getLogger('distributed').setLevel(logging.ERROR)
+        self.local = None
+        self.where = a.scheduler or a.scheduler_file
+        if self.where:
+            try:
+                if a.scheduler:
+                    self.client = Client(a.scheduler, timeout=CONNECT_TIMEOUT)
+                else:
+                    if not os.path.isfile(a.scheduler_file):
+                        raise SweepError('--scheduler-file %s: no such file' % a.scheduler_file)
+                    self.client = Client(scheduler_file=a.scheduler_file, timeout=CONNECT_TIMEOUT)
+            except SweepError:
+                raise
+            except Exception as e:  # OSError, TimeoutError, a malformed address or file
+                raise SweepError('%s %s: cannot reach the Dask scheduler within %d s (%s)'
+                                 % ('--scheduler' if a.scheduler else '--scheduler-file', self.where,
+                                    CONNECT_TIMEOUT, str(e).splitlines()[0] if str(e) else type(e).__name__))
+        else:
+            import dask
+            from distributed import LocalCluster
+            # config/dask.yaml: Dask's timers and profiler would take CPU from the trials
+            with open(resources.config('dask.yaml')) as f:
+                dask.config.update(dask.config.config, yaml.safe_load(f), priority='new')
+            self.local = LocalCluster(n_workers=1, threads_per_worker=a.jobs, processes=False,
+                                      resources={'trial': a.jobs}, dashboard_address=None)
+            self.client = Client(self.local)
+            self.where = 'an embedded local cluster'
+        deadline = time.monotonic() + a.worker_wait
+        while self.slots() == 0:
+            if time.monotonic() > deadline:
+                self.close()
+                raise SweepError('the cluster at %s has no worker offering the resource "trial" (after %g s); '
+                                 'start workers with: dask worker ADDRESS --resources trial=N'
+                                 % (self.where, a.worker_wait))
+            time.sleep(0.5)
+
+    def slots(self):
+        """How many trials the cluster's workers can run at once (the sum of their ``trial``)."""
+        try:
+            workers = self.client.scheduler_info(n_workers=-1)['workers'].values()
+        except TypeError:   # an older distributed without n_workers
+            workers = self.client.scheduler_info()['workers'].values()
+        except Exception:
+            return 0
+        return int(sum(w.get('resources', {}).get('trial', 0) for w in workers))
+
+    def close(self):
+        for thing in (self.client, self.local):
+            if thing is not None:
+                try:
+                    thing.close()
+                except Exception:
+                    pass
+
+
+def stop_all(cluster, event, pending):
+    """Stops every trial of the sweep still on the cluster: the abort event stops the running ones
+    (each task stops its trial and returns), then the rest are cancelled."""
+    try:
+        event.set()
+    except Exception:
+        pass
+    deadline = time.monotonic() + STOP_WAIT
+    futures = [t.future for t in pending.values() if t.future is not None]
+    while time.monotonic() < deadline and not all(f.done() for f in futures):
+        time.sleep(0.5)
+    try:
+        cluster.client.cancel(futures, force=True)
+    except Exception:
+        pass

@@ -1,0 +1,66 @@
+"""What roslaunch's output says of a trial: the first node that died (and its exit code) and the last sim
+time the monitor reported. ROS-free: it reads the text."""
+import re
+import threading
+
+
+#: roslaunch's own words (roslaunch/pmon.py, nodeprocess.py)
+REQUIRED_DIED = re.compile(r'REQUIRED process \[(?P<name>[^\]]+)\] has died!')
+
+
+DIED = re.compile(r'process has died \[pid (?P<pid>\d+), exit code (?P<code>-?\d+)')
+
+
+CLEAN = 'process has finished cleanly'
+
+
+OPTIONAL_DIED = re.compile(r'^\[(?P<name>[^\]]+)\] process has died \[pid \d+, exit code (?P<code>-?\d+)')
+
+
+PROGRESS_AT = re.compile(r'progress: t=(?P<t>[0-9.]+)/')
+
+
+class Watch:
+    """Reads roslaunch's output: echoes it and remembers the first death and the last sim time."""
+
+    def __init__(self, stream, echo):
+        self.stream, self.echo = stream, echo
+        self.death = None           # (node name, exit code or None for exit 0)
+        self.t = None               # [s] the last sim time the monitor reported
+        self._pending = None
+        self.thread = threading.Thread(target=self.run, daemon=True)
+        self.thread.start()
+
+    def run(self):
+        for raw in iter(self.stream.readline, b''):
+            line = raw.decode('utf-8', 'replace')
+            try:
+                self.echo.write(line)
+                self.echo.flush()
+            except (OSError, ValueError):
+                pass
+            self.parse(line)
+
+    def parse(self, line):
+        m = PROGRESS_AT.search(line)
+        if m:
+            self.t = float(m.group('t'))
+        if self._pending is not None:
+            m = DIED.search(line)
+            if m or CLEAN in line:
+                if self.death is None:
+                    self.death = (self._pending, int(m.group('code')) if m else 0)
+                self._pending = None
+            return
+        m = REQUIRED_DIED.search(line)
+        if m:
+            self._pending = node_name(m.group('name'))
+            return
+        m = OPTIONAL_DIED.search(line)
+        if m and self.death is None and node_name(m.group('name')) != 'rviz':
+            self.death = (node_name(m.group('name')), int(m.group('code')))
+
+
+def node_name(process):
+    """roslaunch's process name (``occupancy_grid-5``) as the node's name."""
+    return re.sub(r'-\d+$', '', process)
