@@ -16,7 +16,7 @@ help:
 	@echo "make setup  Debian packages, venv, catkin workspace (idempotent)"
 	@echo "make run ARGS='world:=... strategy:=... seed:=... duration:=... out:=...' (exit 0 only for an ok trial)"
 	@echo "make bench  the benchmarks under bench/"
-	@echo "make profile  where one 570 s trial's CPU goes (per process, py-spy's top functions)"
+	@echo "make profile  where one full trial's CPU goes (per process, py-spy's top functions)"
 
 setup: apt venv build
 
@@ -57,9 +57,8 @@ build: venv
 
 DEMO_OUT := $(TOP)/results/demo
 demo: setup
-	@echo "demo: one trial (single_target, frontier_random, seed 0, 570 s of sim time), headless"
 	@mkdir -p $(TOP)/results; $(ENV) start=$$(date +%s); rosrun uav_explorer trial out:=$(DEMO_OUT) overwrite:=true $(ARGS) \
-	  2>&1 | tee $(DEMO_OUT).log | sed -u -n 's/.*\]: progress: /demo: /p' || true; \
+	  2>&1 | tee $(DEMO_OUT).log | sed -u -n -e 's/^trial: running /demo: one trial, headless: /p' -e 's/.*\]: progress: /demo: /p' || true; \
 	  echo "demo: wall time $$(( $$(date +%s) - start )) s (log: $(DEMO_OUT).log)"; \
 	  if [ -f $(DEMO_OUT)/summary.json ]; then cat $(DEMO_OUT)/summary.json; \
 	    echo "demo: files in $(DEMO_OUT): $$(ls $(DEMO_OUT) | tr '\n' ' ')"; \

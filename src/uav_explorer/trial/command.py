@@ -176,6 +176,9 @@ def run(items, port=None, echo=None, err=None):
         err.write('trial: refused: %s\n' % e)
         return EXIT_REFUSED
     r = Run(args, port=port if port != 0 else free_port(), echo=echo, pass_fds=(owner.fd,))
+    r.echo.write('trial: running %s, %s, seed %s, %s s of sim time, into %s\n'
+                 % (args['world'], args['strategy'], args['seed'], args['duration'], out))
+    r.echo.flush()
     old = {s: signal.signal(s, r.stop) for s in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)}
     try:
         r.start()

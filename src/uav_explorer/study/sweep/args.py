@@ -10,6 +10,7 @@ import yaml
 from uav_explorer.core.world import WorldError, load_world, world_names
 from uav_explorer.evaluation import trial_dir
 from uav_explorer.planning import strategies
+from uav_explorer.trial import interface
 
 
 class SweepError(ValueError):
@@ -117,7 +118,8 @@ def parser():
                     help='world names (or world YAML paths), space- or comma-separated')
     ap.add_argument('--strategies', nargs='+', default=list(strategies.names()), help='space- or comma-separated')
     ap.add_argument('--seeds', type=int, default=10, help='N: seeds 0 .. N-1')
-    ap.add_argument('--duration', type=float, default=570.0, help='[s] of sim time per trial')
+    ap.add_argument('--duration', type=float, default=float(interface.defaults()['duration']),
+                    help="[s] of sim time per trial (default: experiment.launch's)")
     ap.add_argument('--jobs', type=int, default=2,
                     help='trials at a time on the embedded local cluster (with --scheduler: the workers decide)')
     where = ap.add_mutually_exclusive_group()
