@@ -13,6 +13,7 @@ ARGS ?=
 help:
 	@echo "make demo   one full trial, headless (set-up first if needed)"
 	@echo "make test   every unit test and rostest (set-up first if needed)"
+	@echo "make unit   the fast tier: unit tests that start no process (under a minute)"
 	@echo "make setup  Debian packages, venv, catkin workspace (idempotent)"
 	@echo "make run ARGS='world:=... strategy:=... seed:=... duration:=... out:=...' (exit 0 only for an ok trial)"
 	@echo "make bench  the benchmarks under bench/"
@@ -70,7 +71,7 @@ test: setup
 	@$(ENV) bash $(TOP)/test/run_all.sh
 
 unit: setup
-	@$(ENV) python -m pytest -q $(TOP)/test/unit
+	@$(ENV) python -m pytest -q -m "not integration" $(TOP)/test/unit
 
 rostest: setup
 	@$(ENV) bash $(TOP)/test/run_all.sh --rostest-only

@@ -1,7 +1,10 @@
 """replay.launch refuses a bag that does not exist or is not a rosbag before anything starts (no
 master needed: roslaunch stops while it reads the file), with exit code 1 and the path named."""
+import pytest
 import os
 import subprocess
+
+pytestmark = pytest.mark.integration  # it starts processes: not in `make unit`
 
 
 def replay(bag, tmp_path):

@@ -16,6 +16,8 @@ from uav_explorer.study.sweep import progress as sweep_progress
 from uav_explorer.study.sweep import results as sweep_results
 from uav_explorer.core.world import load_world
 
+pytestmark = pytest.mark.integration  # it starts processes: not in `make unit`
+
 FAKE = textwrap.dedent('''\
     #!%s
     """Stand-in roslaunch: behaves as FAKE_MODE says for the trial in out:=..."""

@@ -82,6 +82,7 @@ def test_one_live_trial_owns_a_folder(tmp_path):
     trial_command.Owner(str(tmp_path), overwrite=True).release()
 
 
+@pytest.mark.integration  # it starts processes
 def test_descendants_and_marks_find_the_whole_tree():
     env = dict(os.environ, **{trial_processes.MARK: 'test-%d' % os.getpid()})
     parent = subprocess.Popen([sys.executable, '-c', 'import subprocess, sys, time; '
