@@ -66,27 +66,33 @@ def write_report(out_dir, paper_path=None, claim_paths=(), others=(), worlds=Non
     return paths
 
 
+def parser():
+    """The command's argument parser (``python -m uav_explorer.study.report DIR [--paper FILE] ...``)."""
+    ap = argparse.ArgumentParser(prog='python -m uav_explorer.study.report',
+                                 description='Tables, claims and coverage curves of a sweep directory.')
+    ap.add_argument('dir', metavar='DIR', help='the sweep: DIR/<world>/<strategy>/<seed>/summary.json')
+    ap.add_argument('--paper', metavar='FILE', help="paper cells and claims (default: the package's config/%s)"
+                    % PAPER_FILE)
+    ap.add_argument('--claims', metavar='FILE', action='append', default=[],
+                    help='more claims to test, in the paper file\'s format (repeatable; e.g. the package\'s '
+                    'config/view_gain_claims.yaml)')
+    ap.add_argument('--with', dest='others', metavar='DIR', action='append', default=[],
+                    help='another sweep whose trials enter the tables and claims beside DIR\'s, read only '
+                    '(repeatable; e.g. docs/reproduction for the paper\'s rooms)')
+    ap.add_argument('--worlds', nargs='+', metavar='WORLD',
+                    help='only these worlds\' trials (of DIR and of the --with sweeps)')
+    ap.add_argument('--with-strategies', nargs='+', metavar='STRATEGY',
+                    help='of the --with sweeps, only these strategies\' trials: the baselines, beside a '
+                    'parameter variant in DIR (sweep --nbv-params) of a strategy they also hold')
+    return ap
+
+
 def main(argv=None):
     """``python -m uav_explorer.study.report DIR [--paper FILE]``: writes the report, prints the paths."""
-    parser = argparse.ArgumentParser(prog='python -m uav_explorer.study.report',
-                                     description='Tables, claims and coverage curves of a sweep directory.')
-    parser.add_argument('dir', metavar='DIR', help='the sweep: DIR/<world>/<strategy>/<seed>/summary.json')
-    parser.add_argument('--paper', metavar='FILE', help="paper cells and claims (default: the package's config/%s)"
-                        % PAPER_FILE)
-    parser.add_argument('--claims', metavar='FILE', action='append', default=[],
-                        help='more claims to test, in the paper file\'s format (repeatable; e.g. the package\'s '
-                        'config/view_gain_claims.yaml)')
-    parser.add_argument('--with', dest='others', metavar='DIR', action='append', default=[],
-                        help='another sweep whose trials enter the tables and claims beside DIR\'s, read only '
-                        '(repeatable; e.g. docs/reproduction for the paper\'s rooms)')
-    parser.add_argument('--worlds', nargs='+', metavar='WORLD',
-                        help='only these worlds\' trials (of DIR and of the --with sweeps)')
-    parser.add_argument('--with-strategies', nargs='+', metavar='STRATEGY',
-                        help='of the --with sweeps, only these strategies\' trials: the baselines, beside a '
-                        'parameter variant in DIR (sweep --nbv-params) of a strategy they also hold')
-    args = parser.parse_args(argv)
+    ap = parser()
+    args = ap.parse_args(argv)
     if args.with_strategies and not args.others:
-        parser.error('--with-strategies filters the --with sweeps: give at least one --with DIR')
+        ap.error('--with-strategies filters the --with sweeps: give at least one --with DIR')
     logging.basicConfig(level=logging.WARNING, format='%(levelname)s %(name)s: %(message)s')
     for folder in [args.dir] + args.others:
         if not os.path.isdir(folder):
