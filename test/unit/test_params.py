@@ -1,4 +1,4 @@
-"""One default per parameter: config/<node>.yaml, the nodes' PARAMS and the README agree; bad values
+"""One default per parameter: config/<node>.yaml, the nodes' PARAMS and docs/nodes.md agree; bad values
 are refused naming the parameter."""
 import glob
 import os
@@ -43,9 +43,9 @@ def test_brake_overlays_set_valid_parameters_of_their_node(overlay):
     assert all(over[k] != defaults[k] for k in over), 'an overlay key that changes nothing'
 
 
-def test_readme_parameter_table_matches():
-    readme = os.path.join(resources.package_dir(), 'README.md')
-    assert params_table.main(['--check', readme]) == 0, 'regenerate with python -m uav_explorer.components.params_table'
+def test_the_parameter_table_of_docs_nodes_md_matches():
+    page = os.path.join(resources.package_dir(), 'docs', 'nodes.md')
+    assert params_table.main(['--check', page]) == 0, 'regenerate with python -m uav_explorer.components.params_table'
 
 
 def test_problems_name_a_stray_key_a_missing_default_and_a_bad_value():
@@ -112,9 +112,9 @@ def test_a_yaml_that_is_not_a_mapping_is_refused(tmp_path):
 
 
 def test_the_node_tables_key_parameters_exist():
-    """The README's node table names parameters the nodes read (no stale or misspelt names)."""
+    """The node table of docs/nodes.md names parameters the nodes read (no stale or misspelt names)."""
     import re
-    with open(os.path.join(resources.package_dir(), 'README.md')) as f:
+    with open(os.path.join(resources.package_dir(), 'docs', 'nodes.md')) as f:
         rows = [line for line in f if line.startswith('| `') and line.count('|') == 6]
     seen = set()
     for row in rows:

@@ -1,9 +1,9 @@
-"""The README's parameter table, made from every node's PARAMS and config/<node>.yaml.
+"""The parameter table of docs/nodes.md, made from every node's PARAMS and config/<node>.yaml.
 
     python -m uav_explorer.components.params_table            # print it
-    python -m uav_explorer.components.params_table --check README.md
+    python -m uav_explorer.components.params_table --check docs/nodes.md
 
-With --check it exits 1 when the table between the README's `<!-- params:begin -->` and
+With --check it exits 1 when the table between docs/nodes.md's `<!-- params:begin -->` and
 `<!-- params:end -->` markers differs from what it would print (test_params runs this check).
 """
 import argparse
@@ -12,7 +12,7 @@ import sys
 
 from uav_explorer.core import params, resources
 
-#: every node of the package, in the order of the README's node table
+#: every node of the package, in the order of the node table of docs/nodes.md
 NODES = ('sim', 'laser_to_cloud', 'octomap_server', 'occupancy_grid', 'astar_planner', 'nbv_planner', 'controller',
          'experiment_monitor')
 BEGIN, END = '<!-- params:begin -->', '<!-- params:end -->'
@@ -30,7 +30,7 @@ def table():
 
 
 def readme_table(text):
-    """The README text between the markers, or None without them."""
+    """The text between the markers (of docs/nodes.md), or None without them."""
     if BEGIN not in text or END not in text:
         return None
     return text.split(BEGIN, 1)[1].split(END, 1)[0].strip('\n') + '\n'
@@ -38,7 +38,7 @@ def readme_table(text):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument('--check', metavar='README', help='compare with the table in this file instead of printing')
+    ap.add_argument('--check', metavar='FILE', help='compare with the table in this file instead of printing')
     a = ap.parse_args(argv)
     made = table()
     if not a.check:
