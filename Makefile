@@ -1,4 +1,4 @@
-# uav_explorer — the commands a user types (DESIGN.md §0). Everything runs `setup` first, which is
+# uav_explorer — the commands a user types (the README lists them). Everything runs `setup` first, which is
 # idempotent: Debian packages, the virtual environment, the catkin workspace build.
 SHELL := /bin/bash
 .DEFAULT_GOAL := help

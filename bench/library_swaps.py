@@ -90,7 +90,7 @@ def main():
     line('inflation distance', 'occupancy_grid, every Region grid (4 Hz)', 2280, per_call(envelope, 10),
          per_call(edt, 10), False)
     print('(inflation distance: distance_transform_edt measures to Cell centres, ours to Cell boxes, as '
-          'DESIGN.md section 4 asks; the figures compare the cost only)')
+          'the inflation must; the figures compare the cost only)')
 
 
 if __name__ == '__main__':

@@ -1,4 +1,4 @@
-"""Benchmark: the two-level occupancy grid and its parts (DESIGN.md §7, "grid update per scan").
+"""Benchmark: the two-level occupancy grid and its parts (docs/benchmarks.md, "grid update per scan").
 
 A synthetic but realistic scan sequence: the seed room (10 x 10 m, walls 0.15 m thick centred on the
 bounds' edges and 2.5 m high, open above; a duck-sized box at (5, 5)), a quadrotor at ~2 m flying a

@@ -1,6 +1,7 @@
 """Benchmark: experiment_monitor's periodic work on a map, per world, against a baseline commit.
 
-The monitor scores every map it gets (1 Hz: DESIGN.md §5's coverage scores, ``Scorer.score``) and,
+The monitor scores every map it gets (1 Hz: the coverage scores of docs/design.md, "Metrics",
+``Scorer.score``) and,
 every 5 s of sim time, each target's reconstruction (``reconstruction.score_targets``: mesh, sample,
 recall and F at 5 and 10 cm for coverage.csv). The maps here are the world fully seen (every voxel at
 0.05 m holding a sample of a true surface: about a map at the end of a trial) with a different 1 %

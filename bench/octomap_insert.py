@@ -1,4 +1,4 @@
-"""Benchmark (DESIGN.md §7): OctoMap integration per scan, merged inserter vs. the bare library call.
+"""Benchmark (docs/benchmarks.md): OctoMap integration per scan, merged inserter vs. the bare library call.
 
 A synthetic but realistic scan sequence: the quadrotor flies a loop at 1 m/s, 2 m above the floor of
 the 10 x 10 m room (2.5 m walls, 0.15 m thick), facing along its path, pitched forward ~3 deg with

@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Benchmark: replan latency (DESIGN.md §7): frontiers + NBV choice (path costs from the quadrotor) + A* to the goal.
+"""Benchmark: replan latency (docs/benchmarks.md): frontiers + NBV choice (path costs from the quadrotor) + A*
+to the goal.
 
 A seed-like Region grid: walls occupied in the border Regions up to 2.5 m, the floor, a duck-sized
 block (more of them and some crates in the big world), only the Regions within ``--known`` metres of

@@ -55,7 +55,7 @@ def run_sweep(out, duration, seeds, extra=(), env_sh=None):
 
 class LocalDask:
     """A dask scheduler and two workers (trial=1 each) on 127.0.0.1, in folders of their own; as the
-    README's recipe starts them (from the venv, so with config/dask.yaml)."""
+    recipe of docs/sweeps.md starts them (from the venv, so with config/dask.yaml)."""
 
     def __init__(self, root):
         dask = os.path.join(os.path.dirname(sys.executable), 'dask')

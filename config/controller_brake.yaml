@@ -1,7 +1,7 @@
 # Loaded over config/controller.yaml in a cluttered world: one whose file says `cluttered: true` (or brake:=true).
 # The controller hovers before a plan that turns it round at speed near an obstacle
 # (controller.ReversalBrake). Without it, a turn-back beside a pillar carried the frame's corner
-# into pillar_9 on pillar_hall/random_walk/0 (docs/studies/new_worlds).
+# into pillar_9 on pillar_hall/random_walk/0 (docs/new_worlds/STUDY.md).
 brake_speed: 0.8             # [m/s]
 # A sharp turn short of a reversal carries the frame sideways the same way: pillar_hall/predefined/3
 # at t = 401 s turned 75 degrees at 1.23 m/s and slid 0.35 m across its new way into pillar_14's

@@ -8,7 +8,7 @@ strategy: frontier_random
 seed: 0
 brake: auto                  # the cluttered-world settings, recorded in the summary when on
 nbv_params: ''               # experiment.launch passes its nbv_params:= file, recorded in summary.json
-tol: 0.10                    # [m] scoring tolerance (DESIGN.md section 5)
+tol: 0.10                    # [m] scoring tolerance (docs/design.md, "Metrics")
 density: 400.0               # [1/m^2] samples on the true surfaces
 map_resolution: 0.05         # [m] octomap_server's resolution
 recon_density: 1000.0        # [1/m^2] for the reconstruction scores: 3 cm apart, under the smaller tau (5 cm)

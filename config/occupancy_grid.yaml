@@ -9,8 +9,8 @@ occupied_threshold: 0.5
 counts: {hits: 1, misses: 1}
 region: {occupied_min: 2, free_fraction: 0.25}
 frontier_method: canny       # or: neighbour
-quadrotor_radius: 0.25       # [m] the frame's half-width (its corners reach 0.354 m: see README, "The
-                             # new-world study"; 0.36 closed the office's 1.6 m doors to the planner)
+quadrotor_radius: 0.25       # [m] the frame's half-width (its corners reach 0.354 m: see docs/worlds.md,
+                             # "Cluttered worlds and brake"; 0.36 closed the office's 1.6 m doors to the planner)
 inflation_margin: 0.15       # [m] tracking error allowance on top of the radius
 keep_obstacles: true         # a Region once Occupied stays out of the planning mask (grid.py): a desk
                              # top hit by tilted beams, then cleared by beams over it in the same

@@ -2,7 +2,7 @@
 # Unknown Cells within surface_reach of an Occupied Cell count as occupied in the planning mask
 # (mapping/grid.py): a surface seen in part goes on where the 2-D scan plane has not swept yet. Without it a
 # goal 0.47 m from every mapped Cell of duck_on_table was 0.32 m from its unseen top, and a frame
-# corner touched it after a braked turn-back (office, frontier_random, seed 2, t = 300 s; README,
-# "The new-world study"). One Cell (0.1 m) would have kept that goal out by 0.05 m; two keep it out
+# corner touched it after a braked turn-back (office, frontier_random, seed 2, t = 300 s;
+# docs/new_worlds/STUDY.md). One Cell (0.1 m) would have kept that goal out by 0.05 m; two keep it out
 # by 0.15 m and leave 99 % of the passable Regions of that map passable.
 surface_reach: 0.2           # [m], whole Cells

@@ -1,9 +1,9 @@
-<!-- One trial (DESIGN.md §6): sim, mapping and planning, lock-stepped, ended by experiment_monitor.
+<!-- One trial (docs/design.md): sim, mapping and planning, lock-stepped, ended by experiment_monitor.
      roslaunch uav_explorer experiment.launch world:=single_target strategy:=frontier_random seed:=0
        duration:=570 out:=results/single_target/frontier_random/0 -->
 <launch>
   <arg name="world" default="single_target" doc="a name in config/worlds or a path to a world YAML"/>
-  <arg name="strategy" default="frontier_random" doc="a registered strategy (the README's parameter table lists their blocks) or module:Class"/>
+  <arg name="strategy" default="frontier_random" doc="a registered strategy (the parameter table of docs/nodes.md lists their blocks) or module:Class"/>
   <arg name="nbv_params" default="" doc="a YAML file of nbv_planner parameters loaded over config/nbv_planner.yaml (say a strategy's block); relative to where roslaunch was typed"/>
   <arg name="brake" default="auto" doc="the settings for cluttered worlds: the controller hovers before a turn-back near an obstacle (config/controller_brake.yaml), Unknown Cells beside Occupied ones keep the planner away (config/occupancy_grid_brake.yaml) and a frontier arrived at counts as visited (config/nbv_planner_brake.yaml). auto: as the world file's `cluttered` says (the paper's rooms: the paper's law, as docs/reproduction was recorded; the worlds with obstacles: these settings); true or false override it"/>
   <arg name="seed" default="0"/>

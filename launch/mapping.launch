@@ -1,4 +1,4 @@
-<!-- Mapping (DESIGN.md §2, §4): octomap_server and the two-level occupancy grid, both fed by
+<!-- Mapping (docs/nodes.md): octomap_server and the two-level occupancy grid, both fed by
      laser_to_cloud's cloud and both lock-stepped with the sim (they acknowledge on `processed`). -->
 <launch>
   <arg name="world" default="single_target"/>

@@ -1,4 +1,4 @@
-<!-- The simulator and the scan-to-cloud conversion (DESIGN.md §2): what hector_quadrotor's
+<!-- The simulator and the scan-to-cloud conversion (docs/nodes.md): what hector_quadrotor's
      spawn + Gazebo gave the paper. -->
 <launch>
   <arg name="world" default="single_target" doc="a name in config/worlds or a path to a world YAML"/>

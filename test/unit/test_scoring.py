@@ -1,4 +1,4 @@
-"""Ground-truth scoring (DESIGN.md §5): sampling, the three metrics, OcTree extraction, .bt files."""
+"""Ground-truth scoring (docs/design.md, "Metrics"): sampling, the three metrics, OcTree extraction, .bt files."""
 import textwrap
 
 import numpy as np

@@ -2,7 +2,7 @@
 
 ROS-free. Angles follow the sensor_msgs/LaserScan convention θ_i = angle_min + i·angle_increment,
 counter-clockwise about the laser frame's z axis from its x axis. (The paper's θ = π − (…) flips x
-and the seed code used 180 for π and read every beam as ranges[0]: DESIGN.md §8.)
+and the seed code used 180 for π and read every beam as ranges[0]: docs/departures.md.)
 """
 import dataclasses
 

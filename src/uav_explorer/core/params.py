@@ -1,9 +1,9 @@
-"""Node parameters with one default each (STYLE.md 13), read and checked once at start.
+"""Node parameters with one default each, read and checked once at start.
 
 A node lists what it reads in a `Spec`: each `Param` has a name (nested names with '/', as
 `~sensor_model/hit`), a type, a one-line meaning with its unit, and what it accepts. The values
 that apply when nobody sets one live in the node's YAML in config/ and nowhere else — not in the
-code, the docstrings or the README (whose parameter table is generated from the Specs and the
+code, the docstrings or docs/nodes.md (whose parameter table is generated from the Specs and the
 YAMLs; a unit test holds all three together). `Spec.read` takes each value from the parameter
 server, else from the YAML, converts and checks it, and raises one `ParamError` naming the
 parameter and the reason, which the node turns into a single fatal line.
@@ -219,7 +219,7 @@ def seconds_by_name(v):
 
 
 def markdown(specs, defaults):
-    """The README's parameter table: one row per parameter of every Spec, with its default.
+    """The parameter table of docs/nodes.md: one row per parameter of every Spec, with its default.
 
     Args:
         specs (list of Spec); defaults (dict): node -> flattened defaults.

@@ -1,4 +1,4 @@
-"""Where the package's files are: config/, urdf/, worlds — found with rospkg (STYLE.md 16).
+"""Where the package's files are: config/, urdf/, worlds — found with rospkg.
 
 In the source and devel spaces the package folder is the checkout; after `catkin_make install` it
 is `share/uav_explorer` of the install space, while the Python code sits in

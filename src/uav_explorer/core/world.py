@@ -1,4 +1,4 @@
-"""World files (DESIGN.md §3): load, validate, and turn into world-frame triangle meshes.
+"""World files (docs/worlds.md): load, validate, and turn into world-frame triangle meshes.
 
 ROS-free. The simulator builds its pybullet bodies from :func:`World.surfaces` and the scoring
 module samples the same triangles, so what the LIDAR hits is exactly what a map is scored against.
@@ -64,7 +64,7 @@ class Surface:
 
 
 class World:
-    """A validated world (see DESIGN.md §3 for the file format).
+    """A validated world (see docs/worlds.md for the file format).
 
     Attributes:
         path (str): the file it came from.

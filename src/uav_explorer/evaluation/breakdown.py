@@ -1,7 +1,7 @@
 """What a map missed: the completeness metrics of one trial broken down by surface, height and side.
 
 ROS-free. ``target_completeness`` says how much of the ducks is in the map, not which part is not;
-this says where the missed ground-truth samples (DESIGN.md §5) are: per surface of the world, per
+this says where the missed ground-truth samples (docs/design.md, "Metrics") are: per surface of the world, per
 height band, and per side of each target (the azimuth of a sample about its object's footprint
 centre, 0° facing +x, 90° facing +y). It is how we found that all autonomous strategies end at the
 same ceiling on single_target (the misses all lie below 0.19 m, under the duck's body) and that

@@ -1,4 +1,4 @@
-"""Ground-truth scoring of occupancy maps (DESIGN.md §5): surface completeness, target completeness
+"""Ground-truth scoring of occupancy maps (docs/design.md, "Metrics"): surface completeness, target completeness
 and surface accuracy of a map's occupied voxels against the world's own triangles.
 
 ROS-free. The world's surfaces are the triangles the simulator builds its pybullet bodies from, so

@@ -8,7 +8,7 @@ import tempfile
 from uav_explorer.core.files import (DISK_FULL, disk_full, read_json, read_object,  # noqa: F401 (theirs too)
                                     write_atomic)
 
-#: The columns of coverage.csv, in order (sim time, then every metric of DESIGN.md §5).
+#: The columns of coverage.csv, in order (sim time, then every metric of docs/design.md, "Metrics").
 #: the columns of coverage.csv; those after ``replans`` came with the reconstruction scores (mean over
 #: the targets, every RECON_PERIOD_S of sim time; blank before the first), and a record made before
 #: them compares on the columns it has (records.project)

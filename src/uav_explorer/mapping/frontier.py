@@ -1,4 +1,4 @@
-"""Frontier Regions: FREE Regions next to UNKNOWN ones (DESIGN.md §4). ROS-free (numpy, OpenCV).
+"""Frontier Regions: FREE Regions next to UNKNOWN ones. ROS-free (numpy, OpenCV).
 
 Two detectors over a Region status grid ``(rx, ry, rz)`` of UNKNOWN 0 / FREE 1 / OCCUPIED 2 (flag bits
 above ``STATUS_MASK`` are ignored, so a published RegionGrid ``data`` array may be passed back in):

@@ -1,4 +1,4 @@
-"""The paper's two-level occupancy grid (DESIGN.md §4), with its bugs fixed. ROS-free (numpy).
+"""The paper's two-level occupancy grid, with its bugs fixed (docs/departures.md). ROS-free (numpy).
 
 Cells (e.g. 0.1 m) hold occupancy; Regions (e.g. 0.5 m, the quadrotor's size) aggregate whole blocks
 of Cells and carry UNKNOWN / FREE / OCCUPIED, the status the planners work on. Free space comes from
@@ -308,12 +308,12 @@ class OccupancyGrid:
                 (blocks == FREE).sum(axis=(1, 3, 5), dtype=np.int32))
 
     def cell_coverage(self):
-        """float: known Cells / all Cells (DESIGN.md §5)."""
+        """float: known Cells / all Cells (docs/design.md, "Metrics")."""
         known = int(self._region_occ.sum()) + int(self._region_free.sum())
         return known / self.cells.size
 
     def mesh_coverage(self):
-        """float: Regions not UNKNOWN / all Regions (the paper's Eq. 5, DESIGN.md §5)."""
+        """float: Regions not UNKNOWN / all Regions (the paper's Eq. 5, docs/design.md, "Metrics")."""
         return np.count_nonzero(self.region_status()) / self.regions.size
 
     def region_centers(self):

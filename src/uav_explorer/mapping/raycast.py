@@ -1,4 +1,4 @@
-"""Exact, vectorised 3-D voxel traversal of a regular grid (the "3-D DDA" of DESIGN.md §4).
+"""Exact, vectorised 3-D voxel traversal of a regular grid (a "3-D DDA").
 
 ROS-free (numpy only). A scan is many segments from one sensor origin; :func:`traverse` returns every
 cell that those segments pass through with positive length, clipped to the grid box, and

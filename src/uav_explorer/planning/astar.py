@@ -1,4 +1,4 @@
-"""Shortest paths on the Region grid (DESIGN.md §2 `astar_planner`, §4). numpy/scipy only, ROS-free.
+"""Shortest paths on the Region grid (docs/nodes.md, `astar_planner`). numpy/scipy only, ROS-free.
 
 The graph: one node per Region the caller lets the quadrotor occupy (``passable``, optionally
 ``| allow``), 26-connected, every edge weighted by its Euclidean length ``|d| * res`` [m] (1, sqrt 2 or

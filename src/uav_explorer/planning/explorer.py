@@ -1,4 +1,4 @@
-"""The exploration decision loop, ROS-free (STYLE.md 14; FUEL splits FastExplorationFSM the same way).
+"""The exploration decision loop, ROS-free (FUEL splits FastExplorationFSM the same way).
 
 Two states. TAKEOFF: fly straight up to the world's takeoff height, then EXPLORE. EXPLORE: on every
 Region grid, check the replan triggers — no goal, arrived (within ``arrival_tolerance``), the path

@@ -1,4 +1,4 @@
-"""The strategy registry: name -> class, and nothing else (STYLE: a leaf; rotors' ControllerFactory). ROS-free.
+"""The strategy registry: name -> class, and nothing else (a leaf, as rotors' ControllerFactory). ROS-free.
 
 It knows no strategy: each registers itself in its own file, and importing
 :mod:`uav_explorer.planning.strategies` registers the built-in ones. A strategy is a class with

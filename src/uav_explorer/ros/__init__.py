@@ -1,4 +1,4 @@
-"""Thin ROS node wrappers (STYLE.md rule 4): parameters, topics, conversions; the work is elsewhere."""
+"""Thin ROS node wrappers: parameters, topics, conversions; the work is elsewhere."""
 import warnings
 
 # Our publishers are synchronous on purpose (queue_size=None): with a queue, rospy drops the oldest

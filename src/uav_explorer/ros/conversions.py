@@ -1,4 +1,4 @@
-"""The one boundary between ROS messages and numpy (STYLE.md rule 3). Needs no master.
+"""The one boundary between ROS messages and numpy. Needs no master.
 
 PointCloud2 ↔ (N, 3) arrays go through np.frombuffer / tobytes, never per-point loops.
 Stamps travel as integer nanoseconds so the lock-step comparisons are exact.

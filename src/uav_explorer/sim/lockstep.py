@@ -1,4 +1,5 @@
-"""The lock-step barrier (DESIGN.md §6): the simulator never runs ahead of its consumers.
+"""The lock-step barrier: the simulator never runs ahead of its consumers (docs/design.md, "The lock-step
+contract").
 
 ROS-free. Each node listed in the sim's ~wait_for acknowledges on `processed` (uav_explorer/Processed)
 the newest sim-time input it has completely handled. At every sync point t the sim waits until,

@@ -1,7 +1,8 @@
 """A sweep's trial records, small enough to keep in git: what the report reads, without maps, bags, logs.
 
 ROS-free. The reproduction takes hours of two cores; its maps, bags and logs stay out of git, so a
-lost results folder would lose the trials too. The records keep what the report needs (DESIGN.md §6):
+lost results folder would lose the trials too. The records keep what the report needs (docs/sweeps.md, "Trial
+records in git"):
 for every trial ``DIR/<world>/<strategy>/<seed>/`` its ``summary.json`` and its ``coverage.csv``
 thinned to one row every ``--step`` s of sim time (and the first and last rows), plus
 ``DIR/sweep.json``, in the same layout; a trial interrupted from outside is not a record. So

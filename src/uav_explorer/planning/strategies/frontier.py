@@ -116,7 +116,7 @@ class FrontierRandom(Frontier):
 
     ``mode='gaussian'`` (the paper's text): N(0, sigma) noise [m] is added to each candidate's path
     cost before the lowest is taken; the preferred band is still decided on the true cost. sigma=0
-    gives exactly :class:`Frontier`. ``mode='seed_code'`` (what the seed code did, DESIGN.md §8): with
+    gives exactly :class:`Frontier`. ``mode='seed_code'`` (what the seed code did, docs/departures.md): with
     probability ``p_random`` a :class:`RandomWalk` goal instead of the frontier goal.
 
     Args:

@@ -84,7 +84,7 @@ def circle_waypoints(bounds_lo, bounds_hi, targets=None, centre_xy=None, radius=
 
 
 def seed_code_waypoints():
-    """The seed code's 28 waypoints for the 10 x 10 m room, as reconstructed (DESIGN.md §8).
+    """The seed code's 28 waypoints for the 10 x 10 m room, as reconstructed (docs/departures.md).
 
     A reconstruction in the spirit of the seed (whose code we do not have): 14 waypoints on a square
     at z=1 m (corners (1.5, 1.5) .. (8.5, 8.5), 1 m inside the walls; 4, 3, 4, 3 segments per side),

@@ -25,7 +25,8 @@ from uav_explorer.components.sim import PARAMS
 class SimNode:
     """Steps the simulator on sim time and publishes what hector_quadrotor would.
 
-    ROS Parameters: uav_explorer.components.sim.PARAMS; the defaults are config/sim.yaml's (README, "Parameters").
+    ROS Parameters: uav_explorer.components.sim.PARAMS; the defaults are config/sim.yaml's (docs/nodes.md,
+        "Parameters").
 
     Subscribed Topics:
         cmd_vel (geometry_msgs/Twist): linear [m/s] in the yaw-aligned frame, angular.z [rad/s].
