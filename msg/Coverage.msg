@@ -1,4 +1,4 @@
-# Coverage of the map volume (DESIGN.md §5), published by occupancy_grid at >= 1 Hz sim time.
+# Coverage of the map volume (docs/design.md, "Metrics"), published by occupancy_grid at >= 1 Hz sim time.
 Header header
 float64 mesh_coverage     # Regions not Unknown / all Regions in the bounds (the paper's Eq. 5), 0..1
 float64 cell_coverage     # the same over Cells, 0..1

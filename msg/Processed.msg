@@ -1,4 +1,4 @@
-# Lock-step acknowledgement (back-pressure, DESIGN.md §6), published on `processed` by every
+# Lock-step acknowledgement (back-pressure, docs/design.md), published on `processed` by every
 # node listed in the sim's ~wait_for. The sim stops at each sync point t until, for every such
 # node n: n.stamp >= t (or the last multiple of n.period <= t) if n.clocked;
 # n.consumed >= ack[n.upstream].produced if n.upstream is set; and it has received at least

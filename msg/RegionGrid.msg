@@ -1,4 +1,4 @@
-# The Region level of the two-level occupancy grid (DESIGN.md §4), for the planners.
+# The Region level of the two-level occupancy grid, for the planners (docs/nodes.md).
 # Region (i, j, k) covers origin + [i, i+1) x [j, j+1) x [k, k+1) * resolution and lives at
 # data[(i * ny + j) * nz + k] (C order, x slowest).
 uint8 UNKNOWN = 0
