@@ -394,3 +394,15 @@ def test_a_study_page_says_its_status_and_copies_its_tables_from_the_reports(nam
     if os.path.isfile(os.path.join(ROOT, 'docs', name, 'table.md')):
         assert copied, '%s: no rows of its report' % name
     assert [line for line in copied if line not in reports] == [], 'rows not copied from a table.md'
+
+
+def test_the_index_counts_the_trials_each_study_keeps():
+    """docs/studies.md's trials column is the number of trial records in the study's folder."""
+    rows = [line for line in read(os.path.join(ROOT, 'docs', 'studies.md')).splitlines()
+            if re.match(r'\| \[[^\]]+\]\([a-z0-9_]+/STUDY\.md\)', line)]
+    assert len(rows) == len(record_folders())
+    for row in rows:
+        name = re.search(r'\]\(([a-z0-9_]+)/STUDY\.md\)', row).group(1)
+        count = int([c.strip() for c in row.strip().strip('|').split('|')][2])
+        kept = glob.glob(os.path.join(ROOT, 'docs', name, '*', '*', '*', 'summary.json'))
+        assert count == len(kept), name
