@@ -55,3 +55,27 @@ def read(spec, get=None, world=None, brake='auto'):
         params.ParamError: naming the parameter.
     """
     return spec.read(get or (lambda name: params.MISSING), defaults(spec, world, brake))
+
+
+def read_node(spec, get=None):
+    """A node's parameters as the node reads them: ``get(name)`` (params.MISSING when unset) — a bool
+    ``brake`` as roslaunch hands it over is read as 'true'/'false' — else its defaults, with its
+    cluttered-world overlay when the node has ``~brake`` and its ``~world`` is cluttered.
+
+    Raises:
+        params.ParamError: naming the parameter; uav_explorer.core.world.WorldError: a bad ~world.
+    """
+    get = get or (lambda name: params.MISSING)
+
+    def value(name):
+        v = get(name)
+        return brake_value(v) if name == 'brake' and v is not params.MISSING else v
+    world, brake = None, 'auto'
+    if 'brake' in spec.by_name:
+        from uav_explorer.core.world import load_world
+        base = spec.load_defaults(resources.config(spec.yaml_name))
+        name = value('world')
+        world = load_world(base.get('world') if name is params.MISSING else name)
+        b = value('brake')
+        brake = brake_value(base.get('brake', 'auto') if b is params.MISSING else b)
+    return read(spec, value, world, brake)

@@ -137,18 +137,21 @@ class Recorder:
         P (dict): PARAMS' values. world (World). out (str): the trial directory, absolute.
         info (dict): what the summary says of the trial besides its metrics (world, strategy, seed, ...).
         say (callable): one line of progress text (the node logs it; ``trial`` reads it).
+        extra (callable or None): () -> dict of more summary fields, asked when the summary is written
+            (the engine's CPU per component).
 
     Raises (from the constructor):
         trial_dir.TrialExists, OSError: the directory holds a complete trial, or cannot be written.
     """
 
-    def __init__(self, P, world, out, info, say=None):
+    def __init__(self, P, world, out, info, say=None, extra=None):
         self.world = world
         self.out = out
         self.duration = P['duration']
         self.end_ns = int(round(self.duration * 1e9))
         self.info = info
         self.say = say or (lambda text: None)
+        self.extra = extra or (lambda: {})
         trial_dir.prepare(self.out, P['overwrite'])
         from uav_explorer.evaluation import reconstruction, scoring
         self.scorer = scoring.Scorer(self.world, density=P['density'], tol=P['tol'])
@@ -359,6 +362,7 @@ class Recorder:
         if self.finished:
             return None, None
         self.finished = True
+        metrics = dict(metrics, **self.extra())
         summary = trial_dir.summary(status, reason, self.info, metrics)
         try:
             files.write_atomic(os.path.join(self.out, 'coverage.csv'), trial_dir.csv_text(rows))

@@ -129,18 +129,10 @@ def read_params(spec):
     Returns:
         dict: parameter name (without '~') -> value.
     """
-    def get(name):
-        v = rospy.get_param('~' + name, params.MISSING)
-        return config.brake_value(v) if name == 'brake' and v is not params.MISSING else v
     try:
-        world, brake = None, 'auto'
-        if 'brake' in spec.by_name:
-            base = spec.load_defaults(resources.config(spec.yaml_name))
-            name = get('world')
-            world = load_world_or_exit(base.get('world') if name is params.MISSING else name)
-            brake = get('brake')
-            brake = config.brake_value(base.get('brake', 'auto') if brake is params.MISSING else brake)
-        values = config.read(spec, get, world, brake)
+        values = config.read_node(spec, lambda name: rospy.get_param('~' + name, params.MISSING))
+    except world_mod.WorldError as e:
+        fatal('~world: %s' % e)
     except (params.ParamError, resources.ResourceError) as e:
         fatal(str(e))
     ns = rospy.get_name() + '/'

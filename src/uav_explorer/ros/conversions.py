@@ -3,7 +3,6 @@
 PointCloud2 ↔ (N, 3) arrays go through np.frombuffer / tobytes, never per-point loops.
 Stamps travel as integer nanoseconds so the lock-step comparisons are exact.
 """
-import math
 
 import numpy as np
 import rospy
@@ -13,7 +12,7 @@ from nav_msgs.msg import Odometry, Path
 from sensor_msgs.msg import LaserScan, PointCloud2, PointField
 from std_msgs.msg import Header
 
-from uav_explorer.core import geometry
+from uav_explorer.core import geometry, messages
 
 #: The cloud laser_to_cloud publishes: x, y, z in the map frame, and `ret` = 1 for a beam that
 #: returned (a hit) or 0 for one that did not (the point is then the beam's far end at range_max,
@@ -24,7 +23,7 @@ _DTYPES = {PointField.INT8: 'i1', PointField.UINT8: 'u1', PointField.INT16: 'i2'
            PointField.INT32: 'i4', PointField.UINT32: 'u4', PointField.FLOAT32: 'f4', PointField.FLOAT64: 'f8'}
 
 #: the orientation of a plan's poses when its goal has no yaw (keep the yaw): exactly the identity
-NO_YAW = (0.0, 0.0, 0.0, 1.0)
+NO_YAW = messages.NO_YAW
 
 
 def stamp_ns(stamp):
@@ -69,11 +68,10 @@ def odometry(ns, position, quaternion, linear, angular, frame_id='world', child_
     Args:
         linear, angular (np.ndarray): (3,) world-frame velocities [m/s], [rad/s].
     """
-    r = geometry.quaternion_to_matrix(quaternion)
     msg = Odometry(header=header(ns, frame_id), child_frame_id=child_frame_id)
     msg.pose.pose = pose_msg(position, quaternion)
-    msg.twist.twist.linear = Vector3(*(r.T @ linear))
-    msg.twist.twist.angular = Vector3(*(r.T @ angular))
+    msg.twist.twist.linear = Vector3(*messages.body_twist(quaternion, linear))
+    msg.twist.twist.angular = Vector3(*messages.body_twist(quaternion, angular))
     return msg
 
 
@@ -87,7 +85,7 @@ def odometry_world_velocity(msg):
     """(3,) linear velocity [m/s] of a nav_msgs/Odometry in its header's frame (the twist rotated out of
     child_frame_id by the pose's orientation)."""
     q, v = msg.pose.pose.orientation, msg.twist.twist.linear
-    return geometry.quaternion_to_matrix((q.x, q.y, q.z, q.w)) @ np.array([v.x, v.y, v.z])
+    return messages.world_velocity((q.x, q.y, q.z, q.w), (v.x, v.y, v.z))
 
 
 def odometry_yaw(msg):
@@ -185,14 +183,7 @@ def path(ns, frame_id, points, quaternion=NO_YAW):
     return Path(header=h, poses=[PoseStamped(header=h, pose=pose_msg(p, quaternion)) for p in points])
 
 
-def goal_yaw_quaternion(yaw):
-    """The orientation that carries a goal's yaw in a plan: the yaw's quaternion with w <= 0.
-
-    q and -q are the same rotation, so every tool reads the right yaw; the sign keeps a goal of yaw 0
-    (0, 0, 0, -1) apart from NO_YAW, the exact identity, which means "keep the yaw".
-    """
-    z, w = math.sin(0.5 * yaw), math.cos(0.5 * yaw)
-    return (0.0, 0.0, -z, -w) if w > 0 else (0.0, 0.0, z, w)
+goal_yaw_quaternion = messages.goal_yaw_quaternion
 
 
 def plan_yaw(msg):
@@ -200,9 +191,7 @@ def plan_yaw(msg):
     if not msg.poses:
         return None
     q = msg.poses[-1].pose.orientation
-    if (q.x, q.y, q.z, q.w) == NO_YAW:
-        return None
-    return float(geometry.yaw_of((q.x, q.y, q.z, q.w)))
+    return messages.plan_yaw((q.x, q.y, q.z, q.w))
 
 
 def path_points(msg):

@@ -10,8 +10,10 @@ from uav_explorer.trial import interface
 
 #: launch arguments that are booleans
 BOOLEANS = ('overwrite', 'gui', 'rviz', 'record')
-#: the trial command's own arguments, beside the ones experiment.launch declares
-OWN = {}
+#: the trial command's own arguments, beside the ones experiment.launch declares: name -> (choices, default)
+OWN = {'engine': (('ros', 'inproc'), 'ros')}
+#: what only the ROS graph does: refused with engine:=inproc when set to anything but these
+GRAPH_ONLY = {'gui': ('false', '0'), 'rviz': ('false', '0'), 'record': ('false', '0'), 'real_time_factor': ('0', '0.0')}
 #: the five every trial states in its summary and folder name; their defaults are experiment.launch's
 STATED = ('world', 'strategy', 'seed', 'duration', 'out')
 
@@ -52,6 +54,15 @@ def check_args(args):
             raise Refused('%s:=%s: experiment.launch declares no argument %r%s (its arguments: %s)'
                           % (name, args[name], name, '; did you mean %r?' % near if near else '', ', '.join(known)))
     a = dict(args)
+    for name, (choices, default) in OWN.items():
+        a.setdefault(name, default)
+        if a[name] not in choices:
+            raise Refused('%s:=%s: expected one of %s' % (name, a[name], ', '.join(choices)))
+    if a['engine'] == 'inproc':
+        for name, off in GRAPH_ONLY.items():
+            if name in a and a[name].strip().lower() not in off:
+                raise Refused('%s:=%s: only the ROS graph does that (engine:=ros); the in-process engine runs '
+                              'headless as fast as it can' % (name, a[name]))
     launch = interface.defaults()
     for name in STATED:
         a.setdefault(name, launch[name])

@@ -39,7 +39,7 @@ from uav_explorer.core.files import disk_full, write_atomic
 from uav_explorer.evaluation import trial_dir
 from uav_explorer.trial.args import Refused, check_args, parse_args
 from uav_explorer.trial.launch_log import Watch
-from uav_explorer.trial.outcome import EXIT_REFUSED, EXIT_STOPPED, verdict
+from uav_explorer.trial.outcome import EXIT_FAILED, EXIT_OK, EXIT_REFUSED, EXIT_STOPPED, verdict
 from uav_explorer.trial.processes import (MARK, PR_SET_CHILD_SUBREAPER, prctl, descendants, die_with_parent,
                                           free_port, kill_all)
 
@@ -175,10 +175,18 @@ def run(items, port=None, echo=None, err=None):
     except Refused as e:
         err.write('trial: refused: %s\n' % e)
         return EXIT_REFUSED
+    echo = echo or sys.stdout
+    engine = args.pop('engine', 'ros')
+    echo.write('trial: running %s, %s, seed %s, %s s of sim time, into %s%s\n'
+               % (args['world'], args['strategy'], args['seed'], args['duration'], out,
+                  ' (in-process engine)' if engine == 'inproc' else ''))
+    echo.flush()
+    if engine == 'inproc':
+        try:
+            return run_inproc(args, echo, err)
+        finally:
+            owner.release()
     r = Run(args, port=port if port != 0 else free_port(), echo=echo, pass_fds=(owner.fd,))
-    r.echo.write('trial: running %s, %s, seed %s, %s s of sim time, into %s\n'
-                 % (args['world'], args['strategy'], args['seed'], args['duration'], out))
-    r.echo.flush()
     old = {s: signal.signal(s, r.stop) for s in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)}
     try:
         r.start()
@@ -202,6 +210,33 @@ def run(items, port=None, echo=None, err=None):
         err.write('trial: %s: %s\n' % ('stopped' if code == EXIT_STOPPED else 'failed', summary.get('reason')))
     owner.release()
     return code
+
+
+def run_inproc(args, echo, err):
+    """The trial in this process (uav_explorer.engine): the same checks, files and exit codes."""
+    import logging
+    from uav_explorer.core import params
+    from uav_explorer.core.world import WorldError
+    from uav_explorer.engine import launch
+    from uav_explorer.engine.trial import Engine
+    logging.basicConfig(level=logging.INFO, format='[%(levelname)s] %(name)s: %(message)s', stream=echo)
+    logging.getLogger('uav_explorer').setLevel(logging.INFO)
+    try:
+        engine = Engine(launch.load(args), say=lambda text: (echo.write(text + '\n'), echo.flush()))
+    except (params.ParamError, WorldError, trial_dir.TrialExists, OSError, ValueError) as e:
+        err.write('trial: refused: %s\n' % e)
+        return EXIT_REFUSED
+    asked = []
+    old = {s: signal.signal(s, lambda *_: asked.append(1)) for s in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)}
+    try:
+        status, reason = engine.run(stop=lambda: bool(asked))
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
+    if status == 'ok':
+        return EXIT_OK
+    err.write('trial: %s: %s\n' % ('stopped' if asked else 'failed', reason))
+    return EXIT_STOPPED if asked else EXIT_FAILED
 
 
 def main(argv=None):

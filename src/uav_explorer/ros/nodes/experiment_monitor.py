@@ -59,6 +59,7 @@ class ExperimentMonitor:
             info.update(variant_settings(P['nbv_params']))
         except ValueError as e:
             fatal(str(e))
+        info['engine'] = 'ros'
         self.stall_timeout = P['stall_timeout']
         self.service_timeout = P['service_timeout']
         self.save_timeout = P['save_timeout']

@@ -15,7 +15,7 @@ from nav_msgs.msg import Odometry
 from uav_explorer.ros import conversions
 
 
-from uav_explorer.sim import lockstep
+from uav_explorer.sim import lockstep, schedule
 from uav_explorer.msg import Collision, Processed
 from uav_explorer.ros.common import fatal, init_node, load_world_or_exit, read_params
 from uav_explorer.components import sim as component
@@ -151,21 +151,25 @@ class SimNode:
         sim = self.sim
         wall0 = time.monotonic()
         end_steps = math.inf if self.duration <= 0 else int(round(self.duration * sim.physics_rate))
+        every = (sim.scan_every, sim.state_every, self.sync_every)
         while not rospy.is_shutdown() and sim.steps < end_steps:
             self.apply_pending()
-            for ev in sim.step():
-                self.publish_collision(ev)
+            collisions = sim.step()
             ns = sim.stamp_ns
-            # /clock and /tf at every scan instant (40 Hz): every lookup is at a scan's stamp, so it is
-            # exact, and each /clock message goes to every node.
-            if sim.scan_due():
-                self.publish_time(ns)
-            if sim.state_due():
-                self.publish_state(ns)
-            if sim.scan_due():
-                self.publish_scan()
-            if sim.steps % self.sync_every == 0 and self.barrier.nodes:
-                self.wait_sync(ns)
+            # the order of uav_explorer.sim.schedule, which the in-process engine keeps too; /clock and
+            # /tf at every scan instant (40 Hz): every lookup is at a scan's stamp, so it is exact
+            for event in schedule.events(sim.steps, *every):
+                if event == schedule.COLLISIONS:
+                    for ev in collisions:
+                        self.publish_collision(ev)
+                elif event == schedule.CLOCK:
+                    self.publish_time(ns)
+                elif event == schedule.STATE:
+                    self.publish_state(ns)
+                elif event == schedule.SCAN:
+                    self.publish_scan()
+                elif event == schedule.SYNC and self.barrier.nodes:
+                    self.wait_sync(ns)
             if self.rtf > 0:
                 ahead = ns * 1e-9 / self.rtf - (time.monotonic() - wall0)
                 if ahead > 0:
