@@ -66,7 +66,7 @@ def fake(tmp_path, monkeypatch):
 def args(out, *extra):
     a = sweep_args.parser().parse_args(['--worlds', 'single_target', '--strategies', 'random_walk', 'frontier',
                                    '--seeds', '2', '--duration', '5', '--jobs', '2', '--out', str(out),
-                                   '--no-report'] + list(extra))
+                                   '--no-report', '--engine', 'ros'] + list(extra))
     a.timeout = a.timeout or 60.0
     return a
 
@@ -247,7 +247,7 @@ def test_ctrl_c_stops_only_its_own_trials_and_the_sweep_resumes(fake):
     env = dict(os.environ, FAKE_MODE='hang')
     cmd = [sys.executable, '-m', 'uav_explorer.study.sweep', '--worlds', 'single_target', '--strategies',
            'random_walk', 'frontier', '--seeds', '1', '--duration', '5', '--jobs', '2', '--out', str(out),
-           '--no-report']
+           '--no-report', '--engine', 'ros']
     proc = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     try:
         deadline = time.monotonic() + 30
@@ -369,7 +369,7 @@ def test_a_sweep_killed_hard_leaves_no_trial_running(fake):
     env = dict(os.environ, FAKE_MODE='hang')
     cmd = [sys.executable, '-m', 'uav_explorer.study.sweep', '--worlds', 'single_target', '--strategies',
            'random_walk', 'frontier', '--seeds', '1', '--duration', '5', '--jobs', '2', '--out', str(out),
-           '--no-report']
+           '--no-report', '--engine', 'ros']
     proc = subprocess.Popen(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     deadline = time.monotonic() + 60
     while len(calls(fake)) < 2 and time.monotonic() < deadline:
@@ -431,3 +431,23 @@ def test_a_low_plane_variant_is_the_default_planes_and_one_at_half_a_metre(high)
     for w in worlds:
         default = ViewGain.world_heights(float(w.bounds_min[2]), float(w.bounds_max[2]))
         assert tree['view_gain']['heights'] == [0.5] + default, w.name
+
+
+def test_trials_run_in_process_unless_they_record_a_bag():
+    from uav_explorer.study.sweep import task as sweep_task
+    plain = sweep_args.parser().parse_args(['--out', 'x'])
+    assert plain.engine == 'auto'
+    spec = {'world': 'office', 'strategy': 'frontier', 'seed': 3, 'duration': 30.0, 'engine': 'inproc'}
+    assert 'engine:=inproc' in sweep_task.launch_args(spec, '/tmp/t')
+    assert 'engine:=ros' in sweep_task.launch_args(dict(spec, engine='ros'), '/tmp/t')
+
+
+def test_record_needs_the_graph(tmp_path):
+    a = sweep_args.parser().parse_args(['--worlds', 'single_target', '--strategies', 'frontier', '--out', str(tmp_path),
+                                        '--record'])
+    sweep_args.check_args(a)
+    assert a.engine == 'ros'
+    a = sweep_args.parser().parse_args(['--worlds', 'single_target', '--strategies', 'frontier', '--out', str(tmp_path),
+                                        '--record', '--engine', 'inproc'])
+    with pytest.raises(sweep.SweepError, match='--record needs the ROS graph'):
+        sweep_args.check_args(a)

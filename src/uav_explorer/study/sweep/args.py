@@ -63,6 +63,10 @@ def check_args(a):
         tempfile.NamedTemporaryFile(dir=a.out, prefix='.probe-').close()
     except OSError as e:
         raise SweepError('--out %s is not a writable directory: %s' % (a.out, e.strerror or e))
+    if a.engine == 'auto':
+        a.engine = 'ros' if a.record else 'inproc'
+    elif a.engine == 'inproc' and a.record:
+        raise SweepError('--record needs the ROS graph (--engine ros): a bag records its topics')
     if a.nbv_params:
         a.nbv_text, a.nbv_tree = read_nbv_params(a.nbv_params, a.worlds, a.strategies)
     settings = settings_of(a)
@@ -138,6 +142,10 @@ def parser():
                     "controller hovers before a turn-back near an obstacle, Unknown Cells beside Occupied ones "
                     "keep the planner away, and a frontier arrived at counts as visited. auto (the default): "
                     "as each world's file says; --brake alone: true")
+    ap.add_argument('--engine', choices=('auto', 'inproc', 'ros'), default='auto',
+                    help='how each trial runs: inproc (uav_explorer.engine: one process, the same files at a '
+                    'fraction of the CPU) or ros (experiment.launch, the ROS graph); auto: inproc, or ros '
+                    'with --record. Not a setting of the sweep: both give the same trial')
     ap.add_argument('--nbv-params', metavar='FILE',
                     help="a YAML file of nbv_planner parameters loaded over config/nbv_planner.yaml in every "
                     "trial (experiment.launch nbv_params:=, say a strategy's block): a study of a parameter "

@@ -29,7 +29,7 @@ class Trial:
     def spec(self):
         return {'name': self.name, 'world': self.world, 'strategy': self.strategy, 'seed': self.seed,
                 'duration': float(self.a.duration), 'record': bool(self.a.record), 'brake': self.a.brake,
-                'nbv_params': getattr(self.a, 'nbv_text', None)}
+                'nbv_params': getattr(self.a, 'nbv_text', None), 'engine': self.a.engine}
 
     def write_result(self, tar):
         """Writes what a worker sent back (the bytes of a tar of ``trial/`` and ``logs/``): the

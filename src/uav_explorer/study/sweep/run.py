@@ -39,9 +39,10 @@ def run(a, stream=None):
             raise
     slots = cluster.slots() if cluster else a.jobs
     stream.write('sweep: %d trials (%d worlds x %d strategies x %d seeds, %g s each), %d already complete, '
-                 '%d to run, %d at a time on %s, into %s\n'
+                 '%d to run, %d at a time on %s (%s), into %s\n'
                  % (len(trials), len(a.worlds), len(a.strategies), a.seeds, a.duration, skipped, len(todo),
-                    slots, cluster.where if cluster else 'no cluster (nothing to run)', a.out))
+                    slots, cluster.where if cluster else 'no cluster (nothing to run)',
+                    'in-process engine' if a.engine == 'inproc' else 'the ROS graph', a.out))
     if a.nbv_params:
         stream.write('sweep: nbv_planner parameters of every trial from %s: %s\n'
                      % (a.nbv_params, json.dumps(a.nbv_tree, sort_keys=True)))

@@ -93,10 +93,10 @@ def trial_environ(environ):
 
 def launch_args(spec, out, nbv_file=None):
     """The trial command's name:=value arguments for a trial spec (dict: world, strategy, seed,
-    duration, record, brake, nbv_params), with ``nbv_file`` the file its nbv_params text was written to."""
+    duration, record, brake, nbv_params, engine), with ``nbv_file`` the file its nbv_params text was written to."""
     args = ['world:=' + spec['world'], 'strategy:=' + spec['strategy'], 'seed:=%d' % spec['seed'],
             'duration:=%g' % spec['duration'], 'out:=' + out, 'overwrite:=true',
-            'record:=%s' % ('true' if spec.get('record') else 'false')]
+            'record:=%s' % ('true' if spec.get('record') else 'false'), 'engine:=' + spec.get('engine', 'ros')]
     brake = spec.get('brake', 'auto')
     if brake is True or brake is False:  # a spec from before brake was three-valued
         brake = 'true' if brake else 'false'
