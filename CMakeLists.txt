@@ -16,6 +16,7 @@ add_message_files(FILES
   Coverage.msg
   Collision.msg
   Counter.msg
+  Decision.msg
 )
 add_service_files(FILES
   SaveMap.srv

@@ -38,7 +38,7 @@ from uav_explorer.evaluation import trial_dir
 from uav_explorer.evaluation.trial_dir import read_object  # noqa: E402
 
 #: summary fields that describe the machine or the checkout, not the trial's result
-MACHINE = ('wall_s', 'rtf', 'versions', 'world_file', 'reason')
+MACHINE = ('wall_s', 'rtf', 'versions', 'world_file', 'reason', 'engine', 'components_cpu_s', 'planning_time_ms')
 FINGERPRINTS = os.path.join(HERE, 'fingerprints.json')
 #: coverage.csv's columns when fingerprints.json was recorded without a list of its own
 FINGERPRINT_COLUMNS = trial_dir.COLUMNS[:10]

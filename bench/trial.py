@@ -30,7 +30,7 @@ from bench.profile_trial import cpu_and_rss, profile  # noqa: E402
 TOP = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 #: the files of a trial directory compared byte for byte (summary.json: every field but the machine's)
 FILES = ('coverage.csv', 'map.bt', 'reconstruction.ply', 'overview.png')
-MACHINE = ('wall_s', 'rtf', 'versions', 'world_file', 'engine', 'components_cpu_s')
+MACHINE = ('wall_s', 'rtf', 'versions', 'world_file', 'engine', 'components_cpu_s', 'planning_time_ms')
 
 
 def commit(top):

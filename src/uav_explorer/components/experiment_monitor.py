@@ -165,6 +165,7 @@ class Recorder:
         # their own stamp when they are written, so coverage.csv does not depend on message timing
         self.series = {'path_length_m': [], 'collisions': [], 'replans': [], 'scores': [], 'recon': []}
         self.replans = 0
+        self.planning = []  # [s] the CPU time of each decision
         self.path_length = 0.0
         self.last_pos = None
         self.trail = []  # (3,) positions every TRAIL_EVERY-th state, for overview.png
@@ -201,6 +202,19 @@ class Recorder:
         with self.lock:
             self.replans = max(self.replans, count)
             self.series['replans'].append((ns, count))
+
+    def on_decision(self, ns, seconds):
+        with self.lock:
+            self.planning.append(float(seconds))
+
+    def planning_time(self):
+        """The summary's planning figures: median and p95 [ms] of the decisions' CPU time, and how many (a
+        machine's figure, like wall_s)."""
+        t = np.array(self.planning, dtype=float) * 1e3
+        if not t.size:
+            return {'decisions': 0, 'median': None, 'p95': None}
+        return {'decisions': int(t.size), 'median': round(float(np.median(t)), 3),
+                'p95': round(float(np.percentile(t, 95)), 3)}
 
     def on_centers(self, ns, centers):
         """The map's occupied voxel centres (N, 3) of stamp ns: scored, and every RECON_PERIOD its
@@ -286,7 +300,8 @@ class Recorder:
                 last.update({c: mean[k] for c, k in RECON_KEYS.items()})
             metrics = dict(last, collisions=self.collisions, path_length_m=path_length, replans=self.replans,
                            wall_s=wall, rtf=self.duration / max(wall, 1e-9),
-                           collision_events=list(self.collision_events), reconstruction=recon)
+                           collision_events=list(self.collision_events), reconstruction=recon,
+                           planning_time_ms=self.planning_time())
             metrics.pop('t')
             trail = np.array(self.trail).reshape(-1, 3)
         self.write_overview(centers, trail, rows)
@@ -333,7 +348,8 @@ class Recorder:
             rows = self.filled_rows()
             metrics = dict(rows[-1]) if rows else {}
             metrics.pop('t', None)
-            metrics.update(collisions=self.collisions, path_length_m=self.path_length, replans=self.replans)
+            metrics.update(collisions=self.collisions, path_length_m=self.path_length, replans=self.replans,
+                           planning_time_ms=self.planning_time())
         return self.write('failed', reason, metrics, rows)
 
     def filled_rows(self):

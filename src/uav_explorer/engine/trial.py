@@ -237,6 +237,8 @@ class Engine:
         step = self.explorer.step(ns, pos, status, front, inflated, origin, res, yaw=yaw, **fields)
         if step.replanned:
             self.run_as('experiment_monitor', self.recorder.on_replans, ns, self.explorer.replans)
+        if step.planning_s is not None:
+            self.run_as('experiment_monitor', self.recorder.on_decision, ns, step.planning_s)
         if step.plan is None:
             return
         q = messages.NO_YAW if step.yaw is None else messages.goal_yaw_quaternion(step.yaw)

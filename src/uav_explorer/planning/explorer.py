@@ -15,6 +15,7 @@ tested without a master (test/unit/test_explorer.py).
 """
 import collections
 import logging
+import time
 
 import numpy as np
 
@@ -29,8 +30,10 @@ WARN_EVERY_NS = 5_000_000_000
 
 #: What one step decided: ``plan`` ((N, 3) points [m] from the quadrotor's position, or None when
 #: nothing is to be published), ``yaw`` (the goal's yaw [rad] or None: keep the yaw), ``replanned``
-#: (a replan was triggered, for the `replans` counter) and ``why`` (the trigger, '' without one).
-Step = collections.namedtuple('Step', 'plan yaw replanned why')
+#: (a replan was triggered, for the `replans` counter), ``why`` (the trigger, '' without one) and
+#: ``planning_s`` (the CPU time [s] of this thread the decision took: the View's path costs, the
+#: strategy and its fallback; None without a decision).
+Step = collections.namedtuple('Step', 'plan yaw replanned why planning_s', defaults=(None,))
 NOTHING = Step(None, None, False, '')
 
 
@@ -139,6 +142,7 @@ class Explorer:
         if here is None:
             self._warn(ns, 'stuck', 'no passable Region near %s; hovering', np.round(pos, 2))
             return Step(None, None, True, why)
+        started = time.thread_time()
         view = view_mod.make_view(status, frontier, passable, here, origin, res, allow=allow, **self._view)
         goal = self.strategy.choose(view)
         if goal is None and self.fallback is not None:
@@ -149,9 +153,10 @@ class Explorer:
             goal = self.fallback.choose(view)
         elif goal is not None and self.fell_back:
             self.fell_back = False
+        took = time.thread_time() - started
         if goal is None:
             self._warn(ns, 'nothing', 'no reachable Region at all; hovering')
-            return Step(None, None, True, why)
+            return Step(None, None, True, why, took)
         if isinstance(goal, Goal):
             centre, yaw = np.array([goal.x, goal.y, goal.z], dtype=np.float64), float(goal.yaw)
         else:
@@ -159,10 +164,10 @@ class Explorer:
         points, message = self.plan(pos, centre, self.allow_unknown, ns)
         if points is None:
             self._warn(ns, 'path', 'no path to %s: %s', np.round(centre, 2).tolist(), message)
-            return Step(None, None, True, why)
+            return Step(None, None, True, why, took)
         LOG.debug('t=%.2f s %s -> goal %s', ns * 1e-9, why, np.round(centre, 2))
         self.goal = centre
         self.goal_since = ns
         self.progress = (pos, ns)
         self.path_regions = [astar.point_to_region(q, origin, res) for q in points]
-        return Step(np.vstack([pos, points]), yaw, True, why)
+        return Step(np.vstack([pos, points]), yaw, True, why, took)

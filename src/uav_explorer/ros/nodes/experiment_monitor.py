@@ -14,7 +14,7 @@ from uav_explorer.components import config
 from uav_explorer.components.experiment_monitor import (PARAMS, Recorder, cluttered_settings, variant_settings,
                                                         versions)
 from uav_explorer.evaluation import trial_dir
-from uav_explorer.msg import Collision, Counter, Coverage
+from uav_explorer.msg import Collision, Counter, Coverage, Decision
 from uav_explorer.ros import conversions
 from uav_explorer.ros.common import Acknowledger, call_service, fatal, init_node, load_world_or_exit, read_params
 from uav_explorer.srv import SaveMap
@@ -37,7 +37,7 @@ class ExperimentMonitor:
     Subscribed Topics:
         coverage (uav_explorer/Coverage); collisions (uav_explorer/Collision);
         ground_truth/state (nav_msgs/Odometry); octomap_point_cloud_centers (sensor_msgs/PointCloud2);
-        replans (uav_explorer/Counter).
+        replans (uav_explorer/Counter); decisions (uav_explorer/Decision).
 
     Services Called:
         octomap_server/save_map (uav_explorer/SaveMap).
@@ -72,7 +72,8 @@ class ExperimentMonitor:
                 rospy.Subscriber('collisions', Collision, self.on_collision, queue_size=None),
                 rospy.Subscriber('ground_truth/state', Odometry, self.on_state, queue_size=None),
                 rospy.Subscriber('octomap_point_cloud_centers', PointCloud2, self.on_centers, queue_size=None),
-                rospy.Subscriber('replans', Counter, self.on_replans, queue_size=None)]
+                rospy.Subscriber('replans', Counter, self.on_replans, queue_size=None),
+                rospy.Subscriber('decisions', Decision, self.on_decision, queue_size=None)]
         # Listed in the sim's ~wait_for only so that the sim starts after every subscription here is
         # connected (no early row is lost); unclocked, it never holds the sim back after that.
         Acknowledger(subs, clocked=False)
@@ -87,6 +88,9 @@ class ExperimentMonitor:
 
     def on_replans(self, msg):
         self.recorder.on_replans(conversions.stamp_ns(msg.header.stamp), msg.count)
+
+    def on_decision(self, msg):
+        self.recorder.on_decision(conversions.stamp_ns(msg.header.stamp), msg.planning_time)
 
     def on_centers(self, msg):
         try:

@@ -12,7 +12,7 @@ from sensor_msgs.msg import LaserScan
 from uav_explorer.components import nbv_planner as component
 from uav_explorer.components.nbv_planner import PARAMS
 from uav_explorer.core import geometry, lidar, params
-from uav_explorer.msg import Counter, RegionGrid
+from uav_explorer.msg import Counter, Decision, RegionGrid
 from uav_explorer.planning.view import CellMap
 from uav_explorer.ros import conversions
 from uav_explorer.ros.common import (Acknowledger, call_service, fatal, init_node, load_world_or_exit,
@@ -42,6 +42,7 @@ class NbvPlanner:
 
     Published Topics:
         plan (nav_msgs/Path); goal (geometry_msgs/PoseStamped); replans (uav_explorer/Counter, latched);
+        decisions (uav_explorer/Decision: the planning time of each decision);
         processed (uav_explorer/Processed).
 
     Services Called:
@@ -74,6 +75,7 @@ class NbvPlanner:
         self.plan_pub = rospy.Publisher('plan', Path, queue_size=None, latch=True, tcp_nodelay=True)
         self.goal_pub = rospy.Publisher('goal', PoseStamped, queue_size=None, latch=True)
         self.replans_pub = rospy.Publisher('replans', Counter, queue_size=None, latch=True)
+        self.decision_pub = rospy.Publisher('decisions', Decision, queue_size=None)
         try:
             rospy.wait_for_service('plan_path', self.service_timeout)
         except rospy.ROSException:
@@ -168,6 +170,9 @@ class NbvPlanner:
         if step.replanned:
             self.replans_pub.publish(Counter(header=conversions.header(ns, self.frame_id),
                                              count=self.explorer.replans))
+        if step.planning_s is not None:
+            self.decision_pub.publish(Decision(header=conversions.header(ns, self.frame_id),
+                                               replans=self.explorer.replans, planning_time=step.planning_s))
         if step.plan is None:
             return None
         q = conversions.NO_YAW if step.yaw is None else conversions.goal_yaw_quaternion(step.yaw)
