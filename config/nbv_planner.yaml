@@ -48,3 +48,27 @@ view_gain:                   # the information-gain view planner (uav_explorer.v
   min_gain: 5.0              # Cells; below, nothing worth a flight: the fallback takes over
   fallback: frontier         # in place of ~fallback when view_gain has no goal: nothing within max_cost
                              # is news, so fly to the frontier (the edge of the known), not at random
+nbvp:                        # the receding-horizon NBV planner (Bircher et al. 2016, docs/nbvp.md)
+  initial_iterations: 15     # NBVP's: nodes before the tree may stop; 15 edges of 1 m reach 3-4 m from
+                             # the quadrotor, where its scan sees what is new
+  cutoff_iterations: 200     # NBVP's: 200 nodes fill the horizon's disc over the layers; no branch worth
+                             # min_gain by then means nothing near is news
+  max_samples: 2000          # 10 per cutoff node (a refused sample counts): open rooms reach the cutoff in
+                             # 500-1200; in the office's small rooms the tree has 2/3 of the Regions in
+                             # reach when they run out. A count bounds the work the same on any machine
+  extension_range: 1.0       # [m] NBVP's; 2 Regions. Nodes are Region centres, so it must exceed half a
+                             # Region (0.25 m), else the tree never leaves the root
+  horizon: 6.0               # [m] samples round the quadrotor (NBVP: the whole world's diagonal): with
+                             # lam 0.25 a gain 6 m of path away still counts 22 %, and 200 nodes at 1 m
+                             # edges get no farther
+  lam: 0.25                  # [1/m] NBVP's default degressive_coeff (its example uses 0.5); view_gain's
+                             # too, so the two discount alike
+  gain_range: 8.0            # [m] view_gain's, not NBVP's 1.5 m (a depth camera's): a 2-D scan sees
+                             # across the 10-25 m rooms
+  rays: 180                  # 2 deg bins, as view_gain's
+  surface_weight: 1.0        # NBVP counts every unmapped voxel alike (occupied and free gain 0); view_gain
+                             # uses 4 for the surfaces still to reconstruct
+  min_gain: 5.0              # Cells; NBVP's zero_gain is 0, but then a few stray Unknown Cells would keep
+                             # it from ever handing over to the fallback
+  fallback: frontier         # in place of ~fallback when nbvp has no goal: nothing within the horizon is
+                             # news (NBVP stops there), so fly to the frontier, the edge of the known map
