@@ -6,6 +6,7 @@ find_package(catkin REQUIRED COMPONENTS
   std_msgs
   geometry_msgs
   nav_msgs
+  octomap_msgs
 )
 
 catkin_python_setup()
@@ -20,12 +21,11 @@ add_message_files(FILES
 )
 add_service_files(FILES
   SaveMap.srv
-  BoundingBoxQuery.srv
   PlanPath.srv
 )
 generate_messages(DEPENDENCIES std_msgs geometry_msgs nav_msgs)
 
-catkin_package(CATKIN_DEPENDS message_runtime std_msgs geometry_msgs nav_msgs)
+catkin_package(CATKIN_DEPENDS message_runtime std_msgs geometry_msgs nav_msgs octomap_msgs)
 
 file(GLOB UAV_EXPLORER_SCRIPTS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} scripts/*)
 catkin_install_python(PROGRAMS ${UAV_EXPLORER_SCRIPTS}

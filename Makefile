@@ -50,8 +50,12 @@ venv: apt $(VENV)/.requirements $(VENV)/etc/dask/uav_explorer.yaml
 build: venv
 	@[ ! -L $(WS)/src/uav_explorer ] || rm $(WS)/src/uav_explorer
 	@mkdir -p $(WS)/src/uav_explorer
-	@for f in $(TOP)/*; do case $${f##*/} in results) ;; *) ln -sfn $$f $(WS)/src/uav_explorer/;; esac; done
+	@for f in $(TOP)/*; do case $${f##*/} in results|packages) ;; *) ln -sfn $$f $(WS)/src/uav_explorer/;; esac; done
 	@find $(WS)/src/uav_explorer -maxdepth 1 -xtype l -delete
+	@# the sibling packages the repository carries, each unless the system has it (Debian has no octomap_msgs)
+	@for p in $(TOP)/packages/*/; do n=$$(basename $$p); \
+	  if /usr/bin/python3 -c "import $$n.msg" 2>/dev/null && [ ! -L $(WS)/src/$$n ]; then continue; fi; \
+	  ln -sfn $${p%/} $(WS)/src/$$n; done
 	@cd $(WS) && catkin_make -DPYTHON_EXECUTABLE=$(VENV)/bin/python -DCATKIN_ENABLE_TESTING=ON \
 	    -DCMAKE_BUILD_TYPE=Release > $(WS)/build.log 2>&1 \
 	  || { tail -40 $(WS)/build.log; echo "setup: catkin_make failed (full log: .ws/build.log)"; exit 1; }

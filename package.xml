@@ -18,6 +18,8 @@
   <depend>std_msgs</depend>
   <depend>geometry_msgs</depend>
   <depend>nav_msgs</depend>
+  <!-- the OctoMap messages; Debian has none: packages/octomap_msgs of this repository, linked into src/ -->
+  <depend>octomap_msgs</depend>
   <exec_depend>std_srvs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>visualization_msgs</exec_depend>
@@ -27,15 +29,32 @@
   <exec_depend>roslaunch</exec_depend>
   <exec_depend>rosbag</exec_depend>
   <exec_depend>tf2_ros</exec_depend>
-  <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>tf2_py</exec_depend>
   <!-- config/, urdf/ and the worlds are found through ROS_PACKAGE_PATH, also in an install space -->
   <exec_depend>python3-rospkg</exec_depend>
-  <exec_depend>octomap</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
   <exec_depend>rviz</exec_depend>
-  <!-- numpy, scipy, opencv, pybullet, octomap-python, matplotlib come pinned from requirements.txt -->
+  <!-- the Python packages the code imports. requirements.txt pins the versions the results were made
+       with (make setup installs them into a venv made with system site packages); where rosdep has a
+       key it is named here, where it has none the pip package is named in a comment -->
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>python3-opencv</exec_depend>
+  <exec_depend>python3-skimage</exec_depend>
+  <exec_depend>python3-numba</exec_depend>
+  <exec_depend>python3-pybullet-pip</exec_depend>
+  <exec_depend>python3-trimesh-pip</exec_depend>
+  <!-- pip: octomap-python (module octomap): the OctoMap library's Python binding; no rosdep key -->
+  <!-- pip: dask (module dask): a sweep's trials as tasks; no rosdep key -->
+  <!-- pip: distributed (module distributed): the sweep's cluster; no rosdep key -->
+  <!-- pip: elkai (module elkai): LKH, the solver of fuel's tour through the frontier clusters; no rosdep key -->
+  <!-- octomap-tools (Debian): bt2vrml, convert_octree, compare_octrees read the saved maps -->
+  <exec_depend>liboctomap-dev</exec_depend>
 
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
+  <test_depend>python3-pytest</test_depend>
   <!-- the replay test screenshots rviz under a virtual display -->
   <test_depend>xvfb</test_depend>
   <test_depend>imagemagick</test_depend>

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """rostest checker for mapping.launch: climb and spin, save the map, read it back with bt2vrml
 (an outside reader), >= 90 % of its occupied voxels within 0.15 m of a true surface, and
-mesh_coverage grows."""
+mesh_coverage grows; the map taken through octomap_server's octomap_binary / octomap_full services
+and saved the way octomap_saver saves it reads back in Debian's octomap tools."""
 import os
 import re
 import subprocess
@@ -20,8 +21,57 @@ from scipy.spatial import cKDTree
 from uav_explorer.evaluation import scoring
 
 from uav_explorer.core import world
+from octomap_msgs.msg import Octomap
+from octomap_msgs.srv import BoundingBoxQuery, GetOctomap
+from geometry_msgs.msg import Point
 from uav_explorer.msg import Coverage
 from uav_explorer.srv import SaveMap
+
+
+def binary_nodes(data):
+    """The nodes of an OcTree's binary stream (writeBinaryData: per inner node two bytes of 2-bit child
+    states, pre-order; 3 = an inner child that follows), and the bytes it took."""
+    count, pos = 1, 0
+
+    def node(pos):
+        nonlocal count
+        states = [(byte >> (2 * k)) & 3 for byte in data[pos:pos + 2] for k in range(4)]
+        pos += 2
+        for state in states:
+            count += state != 0
+            if state == 3:
+                pos = node(pos)
+        return pos
+    return count, node(0)
+
+
+def full_nodes(data):
+    """The nodes of an OcTree's full stream (writeData: per node its float log-odds and a byte of the
+    children it has, pre-order), and the bytes it took."""
+    count, pos = 0, 0
+
+    def node(pos):
+        nonlocal count
+        count += 1
+        children = data[pos + 4]
+        pos += 5
+        for k in range(8):
+            if children >> k & 1:
+                pos = node(pos)
+        return pos
+    return count, node(0)
+
+
+def save_as_octomap_saver(msg, path):
+    """What octomap_saver writes for a GetOctomap answer: the tree the message holds as a .bt (binary)
+    or .ot (full) file, with OcTree's file header before the stream."""
+    data = np.array(msg.data, dtype=np.int8).tobytes()
+    nodes, used = (binary_nodes if msg.binary else full_nodes)(data)
+    assert used == len(data), 'the stream holds %d bytes, its tree %d' % (len(data), used)
+    head = '# Octomap OcTree %sfile\nid %s\nsize %d\nres %g\ndata\n' % ('binary ' if msg.binary else '', msg.id,
+                                                                        nodes, msg.resolution)
+    with open(path, 'wb') as f:
+        f.write(head.encode() + data)
 
 
 def vrml_voxels(path):
@@ -66,6 +116,38 @@ class MappingCheck(unittest.TestCase):
                     return
             time.sleep(0.1)
         self.fail('sim time did not reach %.1f s' % t)
+
+    def test_the_map_octomap_saver_would_save_reads_back_in_debians_tools(self):
+        self.wait_sim(18.0, 240)
+        folder = tempfile.mkdtemp(prefix='uav_explorer_octomap_msgs_')
+        rospy.wait_for_service('octomap_binary', 30)
+        binary = rospy.ServiceProxy('octomap_binary', GetOctomap)().map
+        self.assertTrue(binary.binary)
+        self.assertEqual((binary.id, binary.resolution), ('OcTree', 0.05))
+        bt = os.path.join(folder, 'saved.bt')
+        save_as_octomap_saver(binary, bt)
+        subprocess.run(['bt2vrml', bt], check=True, capture_output=True, timeout=120)
+        voxels = vrml_voxels(bt + '.wrl')
+        self.assertGreater(len(voxels), 2000, 'bt2vrml read %d voxels' % len(voxels))
+        samples = scoring.sample_surfaces(world.load_world(rospy.get_param('~world')), density=2500.0, seed=0)[0]
+        self.assertGreaterEqual(float(np.mean(cKDTree(samples).query(voxels)[0] < 0.15)), 0.90)
+        full = rospy.ServiceProxy('octomap_full', GetOctomap)().map
+        self.assertFalse(full.binary)
+        ot = os.path.join(folder, 'saved.ot')
+        save_as_octomap_saver(full, ot)
+        back = subprocess.run(['convert_octree', ot, os.path.join(folder, 'from_full.bt')], capture_output=True,
+                              text=True, timeout=120)
+        self.assertEqual(back.returncode, 0, back.stdout + back.stderr)
+        # the latched topics a ROS user's rviz plugin subscribes to
+        latched = rospy.wait_for_message('octomap_binary', Octomap, 30)
+        self.assertTrue(latched.binary and len(latched.data) > 1000)
+        self.assertFalse(rospy.wait_for_message('octomap_full', Octomap, 30).binary)
+        rospy.wait_for_service('octomap_server/clear_bbx', 30)
+        rospy.ServiceProxy('octomap_server/clear_bbx', BoundingBoxQuery)(min=Point(0, 0, 0), max=Point(10, 10, 5))
+        cleared = rospy.ServiceProxy('octomap_binary', GetOctomap)().map
+        save_as_octomap_saver(cleared, os.path.join(folder, 'cleared.bt'))
+        subprocess.run(['bt2vrml', os.path.join(folder, 'cleared.bt')], check=True, capture_output=True, timeout=120)
+        self.assertLess(len(vrml_voxels(os.path.join(folder, 'cleared.bt.wrl'))), len(voxels) // 10)
 
     def test_saved_map_is_on_true_surfaces_and_coverage_grows(self):
         self.wait_sim(18.0, 240)

@@ -156,6 +156,21 @@ class OctomapMap:
             return False, '%scannot save %s (%d bytes): %s' % (files.disk_full(e), path, len(data), e)
         return True, 'saved %s' % path
 
+    def message(self, binary):
+        """The fields of an octomap_msgs/Octomap of the map as the last flush left it (the scans of the
+        batch under way are not in yet, so asking for it never changes a trial): (id, resolution, data)
+        with data the tree's stream without the file header, as octomap_msgs' binaryMapToMsg
+        (writeBinaryData) and fullMapToMsg (writeData) make it.
+
+        Raises:
+            ValueError: the map cannot be encoded.
+        """
+        raw = self.inserter.binary(flush=False) if binary else self.inserter.full()
+        head, sep, data = raw.partition(b'\ndata\n')
+        if not sep:
+            raise ValueError('the OctoMap library wrote no data section')
+        return tree_id(head), self.res, data
+
     def leaves(self):
         return self.tree.getNumLeafNodes()
 
@@ -165,3 +180,11 @@ class OctomapMap:
 
     def reset(self):
         self.inserter.clear()
+
+
+def tree_id(header):
+    """The tree class an .bt/.ot file header names (its ``id`` line), 'OcTree' when it names none."""
+    for line in header.split(b'\n'):
+        if line.startswith(b'id '):
+            return line[3:].strip().decode()
+    return 'OcTree'

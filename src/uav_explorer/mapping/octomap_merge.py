@@ -303,13 +303,22 @@ class MergedInserter:
             v[known & ~occupied] = np.float32(tree.getClampingThresMinLog())
         return ok
 
-    def binary(self):
+    def binary(self, flush=True):
         """The map as the bytes of a ``.bt`` file (its maximum-likelihood map, pruned), leaving the
         live tree and its log-odds as they are: octomap's writeBinary of a copy made in memory
-        from the full tree (no temporary file)."""
-        self.flush()
+        from the full tree (no temporary file). With flush False, the tree as it stands (the scans of
+        the batch under way not yet in), which changes nothing of what comes later."""
+        if flush:
+            self.flush()
         copy = type(self.tree).read(self.tree.write())
         data = copy.writeBinary() if copy is not None else None
+        if not data:
+            raise ValueError('the OctoMap library could not encode the map')
+        return data
+
+    def full(self):
+        """The tree as it stands as the bytes of an ``.ot`` file (every log-odds), without a flush."""
+        data = self.tree.write()
         if not data:
             raise ValueError('the OctoMap library could not encode the map')
         return data

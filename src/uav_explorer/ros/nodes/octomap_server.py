@@ -17,7 +17,9 @@ from uav_explorer.mapping import mapviz
 from uav_explorer.ros import conversions
 from uav_explorer.ros.common import (Acknowledger, fatal, init_node, load_world_or_exit, lookup_transform,
                                      read_params, tf_inputs)
-from uav_explorer.srv import BoundingBoxQuery, BoundingBoxQueryResponse, SaveMap, SaveMapResponse
+from octomap_msgs.msg import Octomap
+from octomap_msgs.srv import BoundingBoxQuery, BoundingBoxQueryResponse, GetOctomap, GetOctomapResponse
+from uav_explorer.srv import SaveMap, SaveMapResponse
 
 TREE_DEPTH = 16
 
@@ -35,16 +37,20 @@ class OctomapServer:
         cloud_in (sensor_msgs/PointCloud2): remapped to laser_to_cloud's `cloud` in mapping.launch.
 
     Published Topics:
-        occupied_cells_vis_array (visualization_msgs/MarkerArray): one CUBE_LIST per tree depth,
-            height-coloured; octomap_point_cloud_centers (sensor_msgs/PointCloud2);
-        projected_map (nav_msgs/OccupancyGrid); processed (uav_explorer/Processed).
+        octomap_binary, octomap_full (octomap_msgs/Octomap, latched): the map as octomap_server sends
+            it, for octomap_rviz_plugins and the like; occupied_cells_vis_array
+            (visualization_msgs/MarkerArray): one CUBE_LIST per tree depth, height-coloured;
+            octomap_point_cloud_centers (sensor_msgs/PointCloud2); projected_map (nav_msgs/OccupancyGrid);
+            processed (uav_explorer/Processed). Each is built only while someone listens (or ~latch).
 
     Services:
         ~save_map (uav_explorer/SaveMap): write a .bt to `path` (temp file + rename), once every
             cloud up to `stamp` is in (waiting up to ~save_timeout); failure returns success false
             with the reason, and the map is kept.
+        octomap_binary, octomap_full (octomap_msgs/GetOctomap): the map (octomap_server's, so
+            octomap_saver saves it); as the last flush left it, so asking never changes a trial.
         ~reset (std_srvs/Empty): clear the map.
-        ~clear_bbx (uav_explorer/BoundingBoxQuery): set every voxel in the box free.
+        ~clear_bbx (octomap_msgs/BoundingBoxQuery): set every voxel in the box free.
 
     Counters (logged, throttled): skipped_clouds (no transform, malformed), nonfinite_points.
     """
@@ -73,9 +79,13 @@ class OctomapServer:
         self.marker_pub = rospy.Publisher('occupied_cells_vis_array', MarkerArray, queue_size=None, latch=latch)
         self.centers_pub = rospy.Publisher('octomap_point_cloud_centers', PointCloud2, queue_size=None, latch=latch)
         self.map_pub = rospy.Publisher('projected_map', OccupancyGrid, queue_size=None, latch=latch)
+        self.octomap_pubs = {binary: rospy.Publisher(name, Octomap, queue_size=None, latch=True)
+                             for binary, name in ((True, 'octomap_binary'), (False, 'octomap_full'))}
         self.sub = rospy.Subscriber('cloud_in', PointCloud2, self.on_cloud, queue_size=None,
                                     tcp_nodelay=True)
         rospy.Service('~save_map', SaveMap, self.on_save)
+        rospy.Service('octomap_binary', GetOctomap, lambda req: self.on_get_octomap(True))
+        rospy.Service('octomap_full', GetOctomap, lambda req: self.on_get_octomap(False))
         rospy.Service('~reset', Empty, self.on_reset)
         rospy.Service('~clear_bbx', BoundingBoxQuery, self.on_clear_bbx)
         self.ack = Acknowledger([self.sub] + tf_inputs(self.listener), enabled=P['lockstep'])
@@ -115,7 +125,30 @@ class OctomapServer:
         """As octomap_server: build only what somebody listens to (or what is latched)."""
         return self.latch or pub.get_num_connections() > 0
 
+    def octomap(self, ns, binary):
+        """The octomap_msgs/Octomap of the map (as the last flush left it), stamped ns; None if it cannot
+        be encoded."""
+        try:
+            tree_id, res, data = self.map.message(binary)
+        except ValueError as e:
+            rospy.logwarn_throttle(10.0, 'octomap_server: no %s map: %s' % ('binary' if binary else 'full', e))
+            return None
+        return Octomap(header=conversions.header(ns, self.frame_id), binary=binary, id=tree_id, resolution=res,
+                       data=np.frombuffer(data, dtype=np.int8).tolist())
+
+    def on_get_octomap(self, binary):
+        with self.lock:
+            msg = self.octomap(max(self.handled_ns, 0), binary)
+        if msg is None:
+            raise rospy.ServiceException('the map cannot be encoded')
+        return GetOctomapResponse(map=msg)
+
     def publish(self, ns):
+        for binary, pub in self.octomap_pubs.items():
+            if self.latch or pub.get_num_connections() > 0:
+                msg = self.octomap(ns, binary)
+                if msg is not None:
+                    pub.publish(msg)
         wanted = [self.listened(pub) for pub in (self.marker_pub, self.centers_pub, self.map_pub)]
         wanted[0] = wanted[0] and self.map.markers_due(ns)
         if not any(wanted):
