@@ -14,10 +14,16 @@
   <arg name="rviz" default="false"/>
   <arg name="record" default="false" doc="write run.bag in out"/>
   <arg name="real_time_factor" default="0"/>
+  <arg name="ns" default="" doc="run the whole trial under /NAME: its topics, services and parameters, and its frames NAME/base_link and NAME/laser0_frame (tf_prefix); /clock, /tf, /tf_static and /rosout stay global"/>
   <!-- nodes run in ROS_HOME: a relative `out` means relative to where roslaunch was typed -->
   <arg name="out_dir" value="$(eval arg('out') if arg('out').startswith('/') else env('PWD') + '/' + arg('out'))"/>
   <arg name="nbv_file" value="$(eval '' if not arg('nbv_params') else arg('nbv_params') if arg('nbv_params').startswith('/') else env('PWD') + '/' + arg('nbv_params'))"/>
 
+  <!-- what the bag records under, and the group every node runs in ('/': no namespace) -->
+  <arg name="topics" value="$(eval '/' + arg('ns').strip('/') + '/' if arg('ns') else '/')"/>
+
+  <group ns="$(eval arg('ns') or '/')">
+  <param if="$(eval arg('ns') != '')" name="tf_prefix" value="$(arg ns)"/>
   <include file="$(find uav_explorer)/launch/sim.launch">
     <arg name="world" value="$(arg world)"/>
     <arg name="gui" value="$(arg gui)"/>
@@ -54,7 +60,9 @@
   <!-- Resolved names (rosbag stores a topic as it is given), compressed; no `cloud`: replay.launch
        rebuilds it from scan and /tf with laser_to_cloud. -->
   <node if="$(arg record)" pkg="rosbag" type="record" name="record" output="log"
-        args="--lz4 -O $(arg out_dir)/run.bag /scan /tf /tf_static /ground_truth/state /occupied_cells_vis_array
-              /region_markers /plan /coverage /collisions"/>
+        args="--lz4 -O $(arg out_dir)/run.bag $(arg topics)scan /tf /tf_static $(arg topics)ground_truth/state
+              $(arg topics)occupied_cells_vis_array $(arg topics)region_markers $(arg topics)plan
+              $(arg topics)coverage $(arg topics)collisions"/>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find uav_explorer)/rviz/experiment.rviz"/>
+  </group>
 </launch>

@@ -9,6 +9,7 @@
   <arg name="delay" default="3" doc="[s] of wall time between advertising and playing, for rviz to subscribe"/>
   <arg name="rviz" default="true"/>
   <arg name="cloud" default="true" doc="rebuild the cloud (not in the bag) from scan and /tf with laser_to_cloud"/>
+  <arg name="ns" default="" doc="the namespace the trial ran under (experiment.launch ns:=): laser_to_cloud and rviz run in it"/>
   <!-- nodes run in ROS_HOME: a relative `bag` means relative to where roslaunch was typed -->
   <arg name="bag_path" value="$(eval arg('bag') if arg('bag').startswith('/') else env('PWD') + '/' + arg('bag'))"/>
   <!-- refused before anything starts, exit code 1: a missing file (roslaunch names it) or one that
@@ -20,9 +21,11 @@
 
   <node pkg="rosbag" type="play" name="play" output="log"
         args="--clock -r $(arg rate) -s $(arg start) -d $(arg delay) $(arg bag_path)"/>
+  <group ns="$(eval arg('ns') or '/')">
   <node if="$(arg cloud)" pkg="uav_explorer" type="laser_to_cloud" name="laser_to_cloud" output="log">
     <param name="lockstep" value="false"/>
   </node>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find uav_explorer)/rviz/replay.rviz"/>
+  </group>
   </group>
 </launch>

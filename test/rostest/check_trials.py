@@ -19,12 +19,40 @@ import trimesh
 from uav_explorer.trial.processes import free_port
 
 
-def run_trial(out, timeout, **args):
-    port = free_port()
+def launch(out, port, **args):
     env = dict(os.environ, ROS_MASTER_URI='http://127.0.0.1:%d' % port)
     cmd = ['roslaunch', '-p', str(port), 'uav_explorer', 'experiment.launch', 'out:=' + out]
     cmd += ['%s:=%s' % kv for kv in args.items()]
-    return subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=timeout)
+    return subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+
+
+def run_trial(out, timeout, **args):
+    proc = launch(out, free_port(), **args)
+    stdout, _ = proc.communicate(timeout=timeout)
+    return subprocess.CompletedProcess(proc.args, proc.returncode, stdout, '')
+
+
+#: what stays global when a trial runs under a namespace
+GLOBAL_TOPICS = {'/clock', '/tf', '/tf_static', '/rosout', '/rosout_agg'}
+GLOBAL_PARAMS = ('/use_sim_time', '/rosdistro', '/rosversion', '/run_id', '/roslaunch/')
+
+
+def graph_of(port):
+    """(topics, services, parameter names) on the master at port, once the trial's nodes are up."""
+    import rosgraph
+    import time
+    master = rosgraph.Master('/check_namespace', master_uri='http://127.0.0.1:%d' % port)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline:
+        try:
+            pubs, subs, srvs = master.getSystemState()
+            names = {n for _, nodes in pubs + subs for n in nodes}
+            if any(n.endswith('/experiment_monitor') for n in names) and any(t.endswith('/coverage') for t, _ in pubs):
+                return ({t for t, _ in pubs + subs}, {s for s, _ in srvs}, set(master.getParamNames()))
+        except Exception:  # the master is not up yet
+            pass
+        time.sleep(0.5)
+    raise AssertionError('the trial did not come up on port %d' % port)
 
 
 class TrialsCheck(unittest.TestCase):
@@ -72,6 +100,37 @@ class TrialsCheck(unittest.TestCase):
                 # the same directory again is refused: no result is silently replaced
                 again = run_trial(out, 120, strategy=strategy, duration=duration)
                 self.assertIn('already holds a complete trial', again.stdout + again.stderr)
+
+    def test_a_namespaced_trial_is_the_same_trial_with_all_of_it_under_the_namespace(self):
+        root = tempfile.mkdtemp(prefix='uav_explorer_ns_')
+        port = free_port()
+        proc = launch(os.path.join(root, 'uav1'), port, ns='uav1', duration=20, record='true')
+        try:
+            topics, services, params = graph_of(port)
+            proc.communicate(timeout=600)
+        finally:
+            if proc.poll() is None:
+                proc.kill()
+        self.assertEqual(proc.returncode, 0)
+        stray = sorted(t for t in topics - GLOBAL_TOPICS if not t.startswith('/uav1/'))
+        self.assertEqual(stray, [], 'topics outside /uav1')
+        self.assertIn('/uav1/scan', topics)
+        self.assertIn('/uav1/octomap_binary', services)
+        self.assertEqual(sorted(s for s in services if not s.startswith(('/uav1/', '/rosout/'))), [])
+        self.assertEqual(sorted(p for p in params if not p.startswith(('/uav1/',) + GLOBAL_PARAMS)), [])
+        self.assertIn('/uav1/nbv_planner/strategy', params)
+        plain = run_trial(os.path.join(root, 'plain'), 600, duration=20)
+        self.assertEqual(plain.returncode, 0)
+        for name in ('coverage.csv', 'map.bt', 'reconstruction.ply', 'overview.png'):
+            with open(os.path.join(root, 'uav1', name), 'rb') as a, open(os.path.join(root, 'plain', name), 'rb') as b:
+                self.assertEqual(a.read(), b.read(), name)
+        machine = ('wall_s', 'rtf', 'planning_time_ms')
+        with open(os.path.join(root, 'uav1', 'summary.json')) as a, open(os.path.join(root, 'plain', 'summary.json')) as b:
+            sa, sb = json.load(a), json.load(b)
+        self.assertEqual({k: v for k, v in sa.items() if k not in machine}, {k: v for k, v in sb.items() if k not in machine})
+        info = subprocess.run(['rosbag', 'info', os.path.join(root, 'uav1', 'run.bag')], capture_output=True, text=True)
+        self.assertIn('/uav1/scan', info.stdout)
+        self.assertIn('/uav1/plan', info.stdout)
 
     def test_an_unknown_strategy_is_refused_with_the_valid_names(self):
         out = tempfile.mkdtemp(prefix='uav_explorer_bad_')

@@ -65,4 +65,5 @@ def load(args, launch='experiment.launch'):
     argv = ['engine'] + ['%s:=%s' % kv for kv in args.items()]
     roslaunch.xmlloader.XmlLoader().load(os.path.join(resources.package_dir(), 'launch', launch), config,
                                          argv=argv, verbose=False)
-    return ParamTree({k: p.value for k, p in config.params.items()})
+    ns = '/' + args['ns'].strip('/') + '/' if args.get('ns') else '/'
+    return ParamTree({k: p.value for k, p in config.params.items()}, ns)

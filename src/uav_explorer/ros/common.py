@@ -104,6 +104,20 @@ def route_package_logging(level=logging.INFO):
     return log
 
 
+def tf_prefix():
+    """The ``tf_prefix`` parameter found up the node's namespace ('' without one): ROS 1's way of keeping
+    two robots' frames apart (experiment.launch ns:=NAME sets it to NAME)."""
+    where = rospy.search_param('tf_prefix')
+    return str(rospy.get_param(where, '')).strip('/') if where else ''
+
+
+def robot_frame(name):
+    """A frame of the quadrotor (base_link, laser0_frame) under the tf_prefix; the world frame is shared
+    and never goes through this."""
+    prefix = tf_prefix()
+    return '%s/%s' % (prefix, name) if prefix and not name.startswith(prefix + '/') else name
+
+
 def tf_inputs(listener):
     """The subscriptions of a tf2_ros.TransformListener, for Acknowledger's inputs: a node whose
     listener connected late would miss the first transforms, wait for them, skip and diverge."""

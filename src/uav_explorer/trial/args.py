@@ -86,6 +86,10 @@ def check_args(args):
             config.brake_value(a['brake'])
         except ParamError:
             raise Refused('brake:=%s: expected auto, true or false' % a['brake'])
+    if a.get('ns'):
+        import rosgraph.names
+        if not rosgraph.names.is_legal_name(a['ns']) or not a['ns'].strip('/'):
+            raise Refused('ns:=%s: not a ROS namespace (letters, digits, _ and /, starting with a letter)' % a['ns'])
     try:
         load_world(a['world'])
     except WorldError as e:

@@ -16,7 +16,7 @@ from uav_explorer.msg import Counter, Decision, RegionGrid
 from uav_explorer.planning.view import CellMap
 from uav_explorer.ros import conversions
 from uav_explorer.ros.common import (Acknowledger, call_service, fatal, init_node, load_world_or_exit,
-                                     lookup_transform, read_params, tf_inputs)
+                                     lookup_transform, read_params, robot_frame, tf_inputs)
 from uav_explorer.srv import PlanPath
 
 
@@ -54,7 +54,7 @@ class NbvPlanner:
         self.world = load_world_or_exit(P['world'])
         self.name = P['strategy']
         self.rng = np.random.default_rng(P['seed'])
-        self.base_frame = P['base_frame']
+        self.base_frame = robot_frame(P['base_frame'])
         self.frame_id = P['frame_id']
         self.tf_timeout = P['tf_timeout']
         self.service_timeout = P['service_timeout']

@@ -12,7 +12,7 @@ from uav_explorer.components.occupancy_grid import PARAMS, GridMap
 from uav_explorer.msg import Coverage, RegionGrid
 from uav_explorer.ros import conversions
 from uav_explorer.ros.common import (Acknowledger, fatal, init_node, load_world_or_exit, lookup_transform,
-                                     read_params, tf_inputs)
+                                     read_params, robot_frame, tf_inputs)
 
 COLORS = {'occupied': ColorRGBA(0.2, 0.4, 1.0, 0.15), 'frontier': ColorRGBA(1.0, 0.5, 0.0, 0.8),
           'inflated': ColorRGBA(0.8, 0.1, 0.1, 0.08)}
@@ -57,7 +57,7 @@ class OccupancyGridNode:
         self.grid = self.map.grid
         self.marker_period = int(round(P['marker_period'] * 1e9))
         self.frame_id = P['frame_id']
-        self.sensor_frame = P['sensor_frame']
+        self.sensor_frame = robot_frame(P['sensor_frame'])
         self.tf_timeout = P['tf_timeout']
         self.next_markers = 0
         self.buffer = tf2_ros.Buffer(cache_time=rospy.Duration(30.0))

@@ -16,7 +16,7 @@ from uav_explorer.core import geometry
 from uav_explorer.mapping import mapviz
 from uav_explorer.ros import conversions
 from uav_explorer.ros.common import (Acknowledger, fatal, init_node, load_world_or_exit, lookup_transform,
-                                     read_params, tf_inputs)
+                                     read_params, robot_frame, tf_inputs)
 from octomap_msgs.msg import Octomap
 from octomap_msgs.srv import BoundingBoxQuery, BoundingBoxQueryResponse, GetOctomap, GetOctomapResponse
 from uav_explorer.srv import SaveMap, SaveMapResponse
@@ -58,7 +58,7 @@ class OctomapServer:
     def __init__(self):
         P = read_params(PARAMS)
         self.frame_id = P['frame_id']
-        self.sensor_frame = P['sensor_frame']
+        self.sensor_frame = robot_frame(P['sensor_frame'])
         self.color_factor = P['color_factor']
         self.tf_timeout = P['tf_timeout']
         world = load_world_or_exit(P['world']) if P['world'] is not None else None

@@ -17,7 +17,7 @@ from uav_explorer.ros import conversions
 
 from uav_explorer.sim import lockstep, schedule
 from uav_explorer.msg import Collision, Processed
-from uav_explorer.ros.common import fatal, init_node, load_world_or_exit, read_params
+from uav_explorer.ros.common import fatal, init_node, load_world_or_exit, read_params, robot_frame
 from uav_explorer.components import sim as component
 from uav_explorer.components.sim import PARAMS
 
@@ -42,7 +42,8 @@ class SimNode:
     def __init__(self):
         P = read_params(PARAMS)
         self.world = load_world_or_exit(P['world'])
-        self.frames = component.frames(P)
+        world_frame, base, laser = component.frames(P)
+        self.frames = (world_frame, robot_frame(base), robot_frame(laser))
         self.rtf = P['real_time_factor']
         self.duration = P['duration']
         try:
