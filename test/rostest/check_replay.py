@@ -145,6 +145,8 @@ class ReplayCheck(unittest.TestCase):
         min_fraction = float(rospy.get_param('~min_fraction', 0.005))
         max_control = float(rospy.get_param('~max_control_fraction', 0.0005))
         min_hues = int(rospy.get_param('~min_hues', 4))
+        ns = rospy.get_param('~ns', '')   # the trial and its replay under a namespace, as a ROS user runs two
+        prefix = '/%s/' % ns if ns else '/'
 
         # 1. a short trial with run.bag, or a bag given (to screenshot a recorded trial of one's own)
         out = os.path.join(self.root, 'trial')
@@ -152,7 +154,7 @@ class ReplayCheck(unittest.TestCase):
         if not bag_path:
             port = free_port()
             trial = self.start('trial', ['roslaunch', '-p', str(port), 'uav_explorer', 'experiment.launch',
-                                         'out:=' + out, 'duration:=%g' % duration, 'record:=true'],
+                                         'out:=' + out, 'duration:=%g' % duration, 'record:=true', 'ns:=' + ns],
                                master_env(os.environ, port))
             self.assertIsNotNone(trial.wait(20 * duration + 120), 'the trial did not end: ' + trial.tail())
             bag_path = os.path.join(out, 'run.bag')
@@ -161,13 +163,14 @@ class ReplayCheck(unittest.TestCase):
             topics = bag.get_type_and_topic_info().topics
             length = bag.get_end_time() - bag.get_start_time()
         # a bag of one's own from before resolved names were recorded has the bare name
-        map_topic = next((t for t in ('/occupied_cells_vis_array', 'occupied_cells_vis_array') if t in topics), None)
+        map_topic = next((t for t in (prefix + 'occupied_cells_vis_array', 'occupied_cells_vis_array') if t in topics),
+                         None)
         self.assertIsNotNone(map_topic, 'the bag holds no map: %s' % sorted(topics))
         if not rospy.get_param('~bag', ''):
             # as every bag tool shows them: resolved names; no cloud (replay.launch rebuilds it)
             self.assertEqual([t for t in topics if not t.startswith('/')], [], sorted(topics))
-            self.assertNotIn('/cloud', topics)
-            self.assertIn('/scan', topics)
+            self.assertNotIn(prefix + 'cloud', topics)
+            self.assertIn(prefix + 'scan', topics)
         rospy.loginfo('check_replay: %s: %.1f s, %d map messages', bag_path, length,
                       topics[map_topic].message_count)
 
@@ -193,7 +196,7 @@ class ReplayCheck(unittest.TestCase):
         port = free_port()
         replay = self.start('replay', ['roslaunch', '-p', str(port), 'uav_explorer', 'replay.launch',
                                        'bag:=' + bag_path, 'rate:=%g' % rate, 'delay:=%.1f' % delay,
-                                       'start:=%g' % start],
+                                       'start:=%g' % start, 'ns:=' + ns],
                             master_env(gui_env, port))
         done = poll(lambda: PLAY_DONE.search(replay.text()) or replay.proc.poll() is not None,
                     delay + 10.0 * max(0.0, length - start) / rate + 120.0, period=1.0)
