@@ -72,3 +72,32 @@ nbvp:                        # the receding-horizon NBV planner (Bircher et al. 
                              # it from ever handing over to the fallback
   fallback: frontier         # in place of ~fallback when nbvp has no goal: nothing within the horizon is
                              # news (NBVP stops there), so fly to the frontier, the edge of the known map
+fuel:                        # FUEL's frontier structure and hierarchical tour (Zhou et al. 2021, docs/fuel.md)
+  cluster_min: 10            # Cells (FUEL: 100 voxels of a 3-D map); here a cluster is a line of 0.1 m Cells
+                             # in one scan layer, so 10 is 1 m of frontier edge, less is noise
+  cluster_size_xy: 2.0       # [m] FUEL's: at most 4 m across, so the 270 deg fan takes in all of it from
+                             # its circles
+  candidate_rmin: 1.5        # [m] FUEL's: 1.5 m off, a 4 m cluster spans about 110 deg of the fan
+  candidate_rmax: 2.5        # [m] FUEL's: 2.5 m off, rays 2 deg apart are still under a Cell (9 cm) apart
+  candidate_rnum: 3          # FUEL's: circles at 1.5, 1.83, 2.17 and 2.5 m
+  candidate_dphi: 15.0       # [deg] FUEL's: 24 per circle, 96 samples, fewer Regions (0.5 m) once merged
+  min_coverage: 10.0         # Cells (FUEL: 15 of its 0.3 m down-sampled voxels): 1 m of the edge in view
+  top_views: 15              # FUEL's top_view_num
+  max_decay: 0.8             # FUEL's: refinement weighs viewpoints within 80 % of the best's coverage
+  refined_num: 7             # FUEL's
+  refined_radius: 5.0        # [m] FUEL's
+  min_candidate_dist: 0.75   # [m] FUEL's: a viewpoint within 1.5 Regions is where the quadrotor already is
+  v_max: 2.0                 # [m/s] the controller's v_max (FUEL: its max_vel)
+  yaw_rate: 1.0              # [rad/s] the controller's max_yaw_rate (FUEL: 60 deg/s)
+  rays: 180                  # 2 deg, as view_gain's: 5 cm apart at 1.5 m, 9 cm at 2.5 m, so about a ray per Cell
+  max_tour: 20               # clusters (FUEL: all of them): the nearest 20 bound the scoring, the legs'
+                             # searches and the TSP by size, not by a clock; 30 cost a fifth more time on
+                             # the warehouse, and only the tour's first few clusters are flown before
+                             # the next decision plans it again
+  tsp_runs: 1                # FUEL's RUNS; LKH's trials per run are bounded by the cluster count
+  path_limit: 5.0            # [m] the Dijkstra search between viewpoints reaches as far as FUEL's refined
+                             # radius, so most of the refinement's legs are exact; a longer leg of the
+                             # tour is costed by its lower bound (straight line, difference of the
+                             # costs from here). 8 m made the searches 2.4 times as long on the warehouse
+  fallback: frontier         # in place of ~fallback when fuel has no goal: no cluster in a scan layer has
+                             # a viewpoint, but Region frontiers (Unknown above or below) may remain
