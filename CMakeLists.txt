@@ -40,4 +40,9 @@ if(CATKIN_ENABLE_TESTING)
   foreach(T ${UAV_EXPLORER_ROSTESTS})
     add_rostest(${T})
   endforeach()
+  # the pytest suite (test/unit) under `catkin_make run_tests` too, its JUnit XML beside the rostests'
+  # (PYTEST_ADDOPTS narrows it, e.g. -m "not integration")
+  catkin_run_tests_target("pytest" "unit" "pytest-unit.xml"
+    COMMAND "${PYTHON_EXECUTABLE} -m pytest -q ${PROJECT_SOURCE_DIR}/test/unit -p no:cacheprovider --junit-xml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-unit.xml"
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endif()
