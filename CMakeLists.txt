@@ -41,8 +41,9 @@ if(CATKIN_ENABLE_TESTING)
     add_rostest(${T})
   endforeach()
   # the pytest suite (test/unit) under `catkin_make run_tests` too, its JUnit XML beside the rostests'
-  # (PYTEST_ADDOPTS narrows it, e.g. -m "not integration")
+  # (PYTEST_ADDOPTS narrows it, e.g. -m "not integration"). The devel space's Python folder is named
+  # here: a workspace's cached environment leaves it out when it did not exist at the first cmake run.
   catkin_run_tests_target("pytest" "unit" "pytest-unit.xml"
-    COMMAND "${PYTHON_EXECUTABLE} -m pytest -q ${PROJECT_SOURCE_DIR}/test/unit -p no:cacheprovider --junit-xml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-unit.xml"
+    COMMAND "env PYTHONPATH=${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_PYTHON_DESTINATION} ${PYTHON_EXECUTABLE} -m pytest -q ${PROJECT_SOURCE_DIR}/test/unit -p no:cacheprovider --junit-xml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-unit.xml"
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endif()
