@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Every unit test (pytest, no master) and every rostest (test/rostest/*.test, each on its own
-# master), then the install-space check (test/install_space.sh). Ends with one summary line and a
+# master), then a user's own workspace (test/user_workspace.sh) and the install-space check
+# (test/install_space.sh). Ends with one summary line and a
 # non-zero exit if anything failed.
 # Usage: test/run_all.sh [--rostest-only | --unit-only] [rostest name filter]
 set -u
@@ -30,6 +31,17 @@ if [ "$mode" != "--unit-only" ]; then
       tail -40 ".ws/rostest_${name%.test}.log" | sed 's/^/    | /'
     fi
   done
+  if [ -z "$filter" ] || [[ "user_workspace" == *"$filter"* ]]; then
+    echo "=== a user's own catkin workspace (clone, venv, catkin_make, a 30 s trial, run_tests' pytest target)"
+    start=$(date +%s)
+    if bash test/user_workspace.sh > .ws/user_workspace.log 2>&1; then
+      passed=$((passed + 1)); echo "    passed in $(( $(date +%s) - start )) s: $(tail -1 .ws/user_workspace.log)"
+    else
+      failed=$((failed + 1)); failures="$failures user_workspace"
+      echo "    FAILED in $(( $(date +%s) - start )) s; the end of its log (.ws/user_workspace.log):"
+      tail -40 .ws/user_workspace.log | sed 's/^/    | /'
+    fi
+  fi
   if [ -z "$filter" ] || [[ "install_space" == *"$filter"* ]]; then
     echo "=== install space (catkin_make install, a 30 s trial with only it sourced)"
     start=$(date +%s)

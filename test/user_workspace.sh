@@ -47,4 +47,4 @@ PY
 ' _ "$ws" > "$tmp/run_tests.log" 2>&1 || { tail -30 "$tmp/run_tests.log"; fail "catkin run_tests' pytest target failed"; }
 xml=$ws/build/test_results/uav_explorer/pytest-unit.xml
 grep -q '<testcase' "$xml" 2>/dev/null || { grep -v '^s*$' "$tmp/run_tests.log" | tail -40; head -c 2000 "$xml"; fail "no pytest results in $xml"; }
-echo "user workspace: built in $ws, a 30 s trial ok, catkin run_tests ran $(grep -c '<testcase' "$xml") pytest cases"
+echo "user workspace: built in $ws, a 30 s trial ok, catkin run_tests ran $(grep -o '<testcase' "$xml" | wc -l) pytest cases"
