@@ -27,6 +27,7 @@
   <exec_depend>tf2_msgs</exec_depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>roslaunch</exec_depend>
+  <exec_depend>rosgraph</exec_depend>
   <exec_depend>rosbag</exec_depend>
   <exec_depend>tf2_ros</exec_depend>
   <exec_depend>tf2_py</exec_depend>

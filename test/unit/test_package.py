@@ -28,7 +28,7 @@ DECLARED_AS = {'numpy': 'python3-numpy', 'scipy': 'python3-scipy', 'matplotlib':
                'rospkg': 'python3-rospkg', 'octomap': 'pip:octomap-python', 'dask': 'pip:dask',
                'distributed': 'pip:distributed', 'elkai': 'pip:elkai', 'ortools': 'pip:ortools',
                'rospy': 'rospy', 'roslaunch': 'roslaunch', 'rosbag': 'rosbag', 'tf2_ros': 'tf2_ros',
-               'tf2_py': 'tf2_py', 'genpy': 'rospy'}
+               'tf2_py': 'tf2_py', 'genpy': 'rospy', 'rosgraph': 'rosgraph'}
 MESSAGE_PACKAGES = ('std_msgs', 'geometry_msgs', 'nav_msgs', 'sensor_msgs', 'std_srvs', 'visualization_msgs',
                     'rosgraph_msgs', 'tf2_msgs', 'octomap_msgs')
 
