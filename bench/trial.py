@@ -13,7 +13,6 @@ one's CPU against the one alone. --baseline DIR measures the graph of another se
 (single_target, frontier_random, seed 0, 570 s of sim time).
 """
 import argparse
-import hashlib
 import json
 import os
 import subprocess
@@ -26,45 +25,12 @@ sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 from bench.launching import checkout_env  # noqa: E402
 from bench.machine import describe  # noqa: E402
 from bench.profile_trial import cpu_and_rss, profile  # noqa: E402
+from uav_explorer.evaluation.trial_dir import differences  # noqa: E402
 
 TOP = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-#: the files of a trial directory compared byte for byte (summary.json: every field but the machine's)
-FILES = ('coverage.csv', 'map.bt', 'reconstruction.ply', 'overview.png')
-MACHINE = ('wall_s', 'rtf', 'versions', 'world_file', 'engine', 'components_cpu_s', 'planning_time_ms')
-
-
 def commit(top):
     return subprocess.run(['git', '-C', top, 'rev-parse', '--short', 'HEAD'], capture_output=True,
                           text=True).stdout.strip() or '?'
-
-
-def digest(path):
-    try:
-        with open(path, 'rb') as f:
-            return hashlib.sha256(f.read()).hexdigest()
-    except OSError:
-        return None
-
-
-def differences(a, b):
-    """What differs between two trial directories (empty: the same trial)."""
-    out = []
-    names = set(FILES)
-    for folder in (a, b):
-        t = os.path.join(folder, 'targets')
-        names |= {os.path.join('targets', n) for n in (os.listdir(t) if os.path.isdir(t) else [])}
-    for name in sorted(names):
-        da, db = digest(os.path.join(a, name)), digest(os.path.join(b, name))
-        if da is None or da != db:
-            out.append(name)
-    try:
-        sa, sb = (json.load(open(os.path.join(d, 'summary.json'))) for d in (a, b))
-        strip = lambda s: [(k, v) for k, v in s.items() if k not in MACHINE]  # noqa: E731
-        if strip(sa) != strip(sb):
-            out.append('summary.json')
-    except (OSError, ValueError):
-        out.append('summary.json')
-    return out
 
 
 class RssPeak(threading.Thread):

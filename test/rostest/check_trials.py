@@ -1,20 +1,16 @@
 #!/usr/bin/env python3
-"""rostest checker: one short trial per strategy writes a valid trial directory — summary.json with
-status ok, coverage.csv with >= 1 row per sim second and rising coverage, a map.bt that Debian's
-octomap-tools read, an overview.png that is not blank, progress lines on the screen — with zero
-collisions. Also: an unknown strategy is refused with the list."""
-import csv
+"""rostest checker: experiment.launch as a ROS user runs it — under a namespace, with record:=true, every
+topic, service and parameter of the trial under /NAME and the same files as without — and an unknown
+strategy refused with the list. (Each strategy's trial directory, through the graph and the engine,
+is checked by test/unit/test_engine_equality.py.)"""
 import json
 import os
 import subprocess
 import tempfile
 import unittest
 
-import matplotlib.image
-import numpy as np
 import rospy
 import rostest
-import trimesh
 
 from uav_explorer.trial.processes import free_port
 
@@ -56,51 +52,6 @@ def graph_of(port):
 
 
 class TrialsCheck(unittest.TestCase):
-    def test_every_strategy_writes_a_valid_trial(self):
-        duration = float(rospy.get_param('~duration', 60))
-        root = tempfile.mkdtemp(prefix='uav_explorer_trials_')
-        for strategy in rospy.get_param('~strategies'):
-            with self.subTest(strategy=strategy):
-                out = os.path.join(root, strategy)
-                proc = run_trial(out, 20 * duration + 120, strategy=strategy, duration=duration)
-                summary_path = os.path.join(out, 'summary.json')
-                self.assertTrue(os.path.isfile(summary_path), proc.stdout[-3000:])
-                with open(summary_path) as f:
-                    s = json.load(f)
-                rospy.loginfo('check_trials: %s: %s', strategy, json.dumps(s))
-                self.assertEqual(s['status'], 'ok', s.get('reason'))
-                self.assertEqual(s['strategy'], strategy)
-                self.assertEqual(s['collisions'], 0)
-                for key in ('mesh_coverage', 'cell_coverage', 'surface_completeness', 'target_completeness',
-                            'surface_accuracy', 'path_length_m', 'replans', 'wall_s', 'rtf'):
-                    self.assertIsNotNone(s[key], key)
-                with open(os.path.join(out, 'coverage.csv')) as f:
-                    rows = list(csv.DictReader(f))
-                self.assertGreaterEqual(len(rows), duration)
-                self.assertGreater(float(rows[-1]['mesh_coverage']), float(rows[0]['mesh_coverage']) + 0.1)
-                info = subprocess.run(['convert_octree', os.path.join(out, 'map.bt'),
-                                       os.path.join(out, 'map.ot')], capture_output=True, text=True, timeout=120)
-                self.assertEqual(info.returncode, 0, info.stdout + info.stderr)
-                self.assertTrue(os.path.getsize(os.path.join(out, 'map.ot')) > 10000)
-                # its picture: a PNG with a map in many colours, not a blank canvas
-                img = matplotlib.image.imread(os.path.join(out, 'overview.png'))[:, :, :3]
-                self.assertGreater(len(np.unique((img * 255).astype(np.uint8).reshape(-1, 3), axis=0)), 50)
-                self.assertIn('progress: t=30/', proc.stdout)  # the progress line of the screen
-                # the reconstructed model: a mesh file per trial and per target, scored
-                mesh = trimesh.load(os.path.join(out, 'reconstruction.ply'), file_type='ply')
-                self.assertGreater(len(mesh.faces), 10000)
-                self.assertTrue(os.path.isfile(os.path.join(out, 'targets', 'duck.ply')))
-                self.assertGreater(s['reconstruction']['world']['fscore_10cm'], 0.5)
-                # recall can dip as the map changes its mind about a voxel, so no "rises" here: it is
-                # there every row from 5 s on, a fraction, and the summary's at the end
-                recall = [r['target_recall_10cm'] for r in rows if float(r['t']) >= 5.0]
-                self.assertTrue(all(v != '' and 0.0 <= float(v) <= 1.0 for v in recall), recall[:5])
-                self.assertAlmostEqual(float(recall[-1]), s['target_recall_10cm'], places=5)
-                self.assertGreater(s['target_recall_10cm'], 0.3)
-                # the same directory again is refused: no result is silently replaced
-                again = run_trial(out, 120, strategy=strategy, duration=duration)
-                self.assertIn('already holds a complete trial', again.stdout + again.stderr)
-
     def test_a_namespaced_trial_is_the_same_trial_with_all_of_it_under_the_namespace(self):
         root = tempfile.mkdtemp(prefix='uav_explorer_ns_')
         port = free_port()

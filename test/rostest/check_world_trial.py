@@ -1,10 +1,13 @@
 #!/usr/bin/env python3
-"""rostest checker: a trial on one of the harder worlds (office by default) through experiment.launch
-flies without a collision, writes reconstruction.ply and the targets' meshes, its coverage rises and its
-target recall is scored every row from 5 s on."""
+"""rostest checker: a trial on one of the harder worlds (office by default) of each strategy named,
+through experiment.launch (~engine ros) or the in-process engine (~engine inproc), flies without a
+collision, writes reconstruction.ply and the targets' meshes, its coverage rises and its target recall
+is scored every row from 5 s on."""
 import csv
 import json
 import os
+import subprocess
+import sys
 import tempfile
 import unittest
 
@@ -17,11 +20,20 @@ from check_trials import run_trial
 
 class WorldTrialCheck(unittest.TestCase):
     def test_a_trial_on_the_world(self):
+        for strategy in rospy.get_param('~strategies', ['frontier']):
+            with self.subTest(strategy=strategy):
+                self.trial_on_the_world(strategy)
+
+    def trial_on_the_world(self, strategy):
         world = rospy.get_param('~world', 'office')
         duration = float(rospy.get_param('~duration', 60))
         out = os.path.join(tempfile.mkdtemp(prefix='uav_explorer_world_'), world)
-        proc = run_trial(out, 20 * duration + 180, world=world, strategy=rospy.get_param('~strategy', 'frontier'),
-                         duration=duration)
+        if rospy.get_param('~engine', 'ros') == 'inproc':
+            proc = subprocess.run([sys.executable, '-m', 'uav_explorer.trial.command', 'engine:=inproc',
+                                   'world:=' + world, 'strategy:=' + strategy, 'duration:=%g' % duration,
+                                   'out:=' + out], capture_output=True, text=True, timeout=20 * duration + 180)
+        else:
+            proc = run_trial(out, 20 * duration + 180, world=world, strategy=strategy, duration=duration)
         with open(os.path.join(out, 'summary.json')) as f:
             s = json.load(f)
         self.assertEqual(s['status'], 'ok', s.get('reason') or proc.stdout[-2000:])
@@ -38,8 +50,8 @@ class WorldTrialCheck(unittest.TestCase):
         self.assertGreaterEqual(len(recall), duration / 0.25 - 5 / 0.25 - 1)  # every row from 5 s on
         self.assertTrue(all(0.0 <= v <= 1.0 for v in recall))
         self.assertAlmostEqual(recall[-1], s['target_recall_10cm'], places=5)
-        rospy.loginfo('check_world_trial: %s: mesh_coverage %.3f, target recall@10cm %.3f, F@5cm %.3f', world,
-                      s['mesh_coverage'], s['target_recall_10cm'], s['target_fscore_5cm'])
+        rospy.loginfo('check_world_trial: %s/%s: mesh_coverage %.3f, target recall@10cm %.3f, F@5cm %.3f', world,
+                      strategy, s['mesh_coverage'], s['target_recall_10cm'], s['target_fscore_5cm'])
 
 
 if __name__ == '__main__':

@@ -180,3 +180,20 @@ def test_project_keeps_the_columns_a_record_has_as_their_text():
     assert records.project(text, ['b', 't']) == 'b,t\n3,0.25\n4,0.5\n'
     with pytest.raises(ValueError, match='coverage.csv: no column gone'):
         records.project(text, ['t', 'gone'])
+
+
+def test_two_trial_directories_differ_in_what_changed_and_not_in_the_machines_fields(tmp_path):
+    from uav_explorer.evaluation.trial_dir import differences
+    a, b = tmp_path / 'a', tmp_path / 'b'
+    for d, wall, cov in ((a, 10.0, '0.5'), (b, 99.0, '0.5')):
+        (d / 'targets').mkdir(parents=True)
+        (d / 'summary.json').write_text('{"status": "ok", "mesh_coverage": %s, "wall_s": %s, "engine": "%s"}'
+                                        % (cov, wall, d.name))
+        for name in ('coverage.csv', 'map.bt', 'reconstruction.ply', 'overview.png', 'targets/duck.ply'):
+            (d / name).write_bytes(b'same')
+    assert differences(str(a), str(b)) == []
+    (b / 'map.bt').write_bytes(b'other')
+    (b / 'summary.json').write_text('{"status": "ok", "mesh_coverage": 0.6, "wall_s": 1.0, "engine": "b"}')
+    assert differences(str(a), str(b)) == ['map.bt', 'summary.json (mesh_coverage)']
+    (a / 'targets' / 'duck.ply').unlink()
+    assert 'targets/duck.ply (missing)' in differences(str(a), str(b))

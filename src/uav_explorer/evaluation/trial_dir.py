@@ -82,3 +82,39 @@ def summary(status, reason, info, metrics):
     out.update({k: metrics.get(k) for k in METRICS})
     out.update({k: v for k, v in metrics.items() if k not in out})
     return out
+
+
+#: summary.json fields that describe the machine or the run, not the trial: left out when two trials
+#: are compared (wall time and its RTF, package versions, the world file's path, which engine ran it,
+#: CPU and planning-time figures, the reason's wording of an ok trial)
+MACHINE = ('wall_s', 'rtf', 'versions', 'world_file', 'engine', 'components_cpu_s', 'planning_time_ms')
+#: the files of a trial directory that must be the same, byte for byte, in two runs of one trial
+SAME_FILES = ('summary.json', 'coverage.csv', 'map.bt', 'reconstruction.ply', 'overview.png')
+
+
+def differences(a, b):
+    """What differs between two trial directories of the same world, strategy and seed (an empty list:
+    the same trial): the files of SAME_FILES and targets/*.ply byte for byte, summary.json field for
+    field (in order) but for MACHINE."""
+    out = []
+    names = set(SAME_FILES) - {'summary.json'}
+    for folder in (a, b):
+        t = os.path.join(folder, 'targets')
+        names |= {os.path.join('targets', n) for n in (os.listdir(t) if os.path.isdir(t) else [])}
+    for name in sorted(names):
+        try:
+            with open(os.path.join(a, name), 'rb') as fa, open(os.path.join(b, name), 'rb') as fb:
+                if fa.read() != fb.read():
+                    out.append(name)
+        except OSError:
+            out.append(name + ' (missing)')
+    try:
+        sa, sb = (read_object(os.path.join(d, 'summary.json')) for d in (a, b))
+    except (OSError, ValueError):
+        return out + ['summary.json (missing)']
+    strip = [[(k, v) for k, v in s.items() if k not in MACHINE] for s in (sa, sb)]
+    if strip[0] != strip[1]:
+        keys = [k for k, _ in strip[0]]
+        changed = sorted({k for k in set(sa) | set(sb) if k not in MACHINE and sa.get(k) != sb.get(k)})
+        out.append('summary.json (%s)' % (', '.join(changed) if changed else 'field order: %s' % keys))
+    return out
