@@ -7,6 +7,7 @@
 # single_target/view_gain/0 has 57 % of the samples under 0.2 m seen and every band from 0.4 m up
 # 100 %, and four of ten seeds stall below 90 % target completeness (docs/paper_rooms_view_gain/STUDY.md).
 # A 0.5 m plane is the test of that explanation: the same planes and one below them.
-# Not the default: it would change view_gain's choices in every world, whose studies ran without it.
+# Made the default afterwards (ViewGain.LOW_PLANE), pre-registered with config/claims/height_band.yaml:
+# a trial of this file is a trial of today's default (but for its summary's nbv_params).
 view_gain:
   heights: [0.5, 1.0, 2.0, 3.0, 4.0]   # [m] above the floor

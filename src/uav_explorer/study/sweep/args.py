@@ -26,9 +26,9 @@ def trial_path(out, world, strategy, seed):
     return os.path.join(out, world_key(world), strategy, str(seed))
 
 
-def plan(worlds, strategies, seeds):
+def plan(worlds, strategies, seeds, first=0):
     """The trials of a sweep, in the order they run: seed-major, so a partial sweep covers every cell."""
-    return [(w, s, seed) for seed in range(seeds) for w in worlds for s in strategies]
+    return [(w, s, seed) for seed in range(first, first + seeds) for w in worlds for s in strategies]
 
 
 def check_args(a):
@@ -54,6 +54,8 @@ def check_args(a):
         raise SweepError('--worlds/--strategies: a name is given twice')
     if a.seeds <= 0:
         raise SweepError('--seeds must be a positive number of seeds (0 .. N-1 are run), got %d' % a.seeds)
+    if a.first_seed < 0:
+        raise SweepError('--first-seed must be >= 0, got %d' % a.first_seed)
     if a.jobs <= 0:
         raise SweepError('--jobs must be at least 1, got %d' % a.jobs)
     if not a.duration > 0:
@@ -121,7 +123,9 @@ def parser():
     ap.add_argument('--worlds', nargs='+', default=['single_target', 'multiple_targets'],
                     help='world names (or world YAML paths), space- or comma-separated')
     ap.add_argument('--strategies', nargs='+', default=list(strategies.names()), help='space- or comma-separated')
-    ap.add_argument('--seeds', type=int, default=10, help='N: seeds 0 .. N-1')
+    ap.add_argument('--seeds', type=int, default=10, help='N: seeds 0 .. N-1 (from --first-seed on)')
+    ap.add_argument('--first-seed', type=int, default=0, metavar='S',
+                    help='the first seed: S .. S+N-1 are run (fresh seeds for a confirmatory test)')
     ap.add_argument('--duration', type=float, default=float(interface.defaults()['duration']),
                     help="[s] of sim time per trial (default: experiment.launch's)")
     ap.add_argument('--jobs', type=int, default=2,

@@ -26,7 +26,7 @@ def run(a, stream=None):
     except OSError:
         raise SweepError('--out %s: another sweep is running in it' % a.out)
     record = trial_dir.read_json(os.path.join(a.out, 'sweep.json')) or {'settings': settings_of(a), 'runs': []}
-    trials = [Trial(a.out, w, s, seed, a) for w, s, seed in plan(a.worlds, a.strategies, a.seeds)]
+    trials = [Trial(a.out, w, s, seed, a) for w, s, seed in plan(a.worlds, a.strategies, a.seeds, a.first_seed)]
     todo = [t for t in trials if not is_done(trial_dir.read_summary(t.dir), a.duration)]
     skipped = len(trials) - len(todo)
     if not todo:
@@ -38,9 +38,9 @@ def run(a, stream=None):
             lock.close()
             raise
     slots = cluster.slots() if cluster else a.jobs
-    stream.write('sweep: %d trials (%d worlds x %d strategies x %d seeds, %g s each), %d already complete, '
+    stream.write('sweep: %d trials (%d worlds x %d strategies x %d seeds from %d, %g s each), %d already complete, '
                  '%d to run, %d at a time on %s (%s), into %s\n'
-                 % (len(trials), len(a.worlds), len(a.strategies), a.seeds, a.duration, skipped, len(todo),
+                 % (len(trials), len(a.worlds), len(a.strategies), a.seeds, a.first_seed, a.duration, skipped, len(todo),
                     slots, cluster.where if cluster else 'no cluster (nothing to run)',
                     'in-process engine' if a.engine == 'inproc' else 'the ROS graph', a.out))
     if a.nbv_params:
