@@ -544,3 +544,41 @@ def test_a_variant_is_reported_against_the_baselines_of_another_sweep(tmp_path):
         report_cli.main([str(variant), '--with', str(study), '--worlds', 'warehouse'])
     with pytest.raises(SystemExit):
         report_cli.main([str(variant), '--with-strategies', 'random_walk'])     # filters nothing: refused
+
+
+def test_holm_adjusts_the_smallest_p_by_m_and_keeps_the_order():
+    assert report_stats.holm([0.01, 0.04, 0.03]) == pytest.approx([0.03, 0.06, 0.06])
+    assert report_stats.holm([0.5]) == [0.5]
+    assert report_stats.holm([0.9, 0.6]) == pytest.approx([1.0, 1.0])
+
+
+def test_the_median_difference_interval_holds_the_difference_of_the_medians():
+    a, b = [30.0, 40.0, 50.0, 60.0, 70.0], [100.0, 120.0, 130.0, 150.0, 160.0]
+    lo, hi = report_stats.bootstrap_median_diff_ci(a, b)
+    assert lo <= 50.0 - 130.0 <= hi and hi < 0
+    assert report_stats.bootstrap_median_diff_ci(a, b) == (lo, hi)  # seeded
+
+
+def test_a_pre_registered_family_is_judged_after_holm_and_says_so():
+    trials = []
+    for seed in range(5):
+        for s, cov in (('a', 0.90 + 0.001 * seed), ('b', 0.50 + 0.001 * seed), ('c', 0.88 + 0.02 * seed)):
+            trials.append({'world': 'w', 'strategy': s, 'seed': seed, 'status': 'ok', 'mesh_coverage': cov,
+                           'planning_time_ms': {'median': 10.0 + seed if s == 'a' else 30.0 + seed}, 'dir': '/nowhere'})
+    paper = {'claims': [{'text': 'a beats b', 'kind': 'beats', 'metric': 'mesh_coverage', 'world': 'w', 'a': 'a',
+                         'b': 'b', 'family': 'f'},
+                        {'text': 'a beats c', 'kind': 'beats', 'metric': 'mesh_coverage', 'world': 'w', 'a': 'a',
+                         'b': 'c', 'family': 'f'},
+                        {'text': 'a plans faster than b', 'kind': 'beats', 'direction': 'lower',
+                         'metric': 'planning_time_ms.median', 'world': 'w', 'a': 'a', 'b': 'b', 'family': 'f'},
+                        {'text': 'no family', 'kind': 'beats', 'metric': 'mesh_coverage', 'world': 'w', 'a': 'a',
+                         'b': 'c'}]}
+    rows = report_claims.claims(trials, paper)
+    by = {r['claim']: r for r in rows}
+    assert by['a beats b']['holds'] and by['a beats b']['p_holm'] >= by['a beats b']['p']
+    assert by['a plans faster than b']['holds'] and by['a plans faster than b']['diff'] == pytest.approx(-20.0)
+    raw = by['no family']
+    assert raw['p_holm'] is None
+    assert by['a beats c']['p_holm'] == pytest.approx(min(1.0, by['a beats c']['p'] * 1)) or \
+        by['a beats c']['p_holm'] >= by['a beats c']['p']
+    assert 'Holm-adjusted p' in by['a beats c']['why'] and 'Holm' not in raw['why']

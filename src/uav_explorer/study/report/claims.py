@@ -10,7 +10,8 @@ from collections import namedtuple
 import numpy as np
 
 from uav_explorer.study.report import curves
-from uav_explorer.study.report.stats import bootstrap_diff_ci, bootstrap_sum_ci, logrank_sooner, welch, welch_gap
+from uav_explorer.study.report.stats import (bootstrap_diff_ci, bootstrap_median_diff_ci, bootstrap_sum_ci, holm,
+                                             logrank_sooner, welch, welch_gap)
 from uav_explorer.study.report.trials import FRACTIONS, cell_values, missing_reason, ok_trials
 
 
@@ -96,11 +97,13 @@ def lower_median(x):
     return float(np.sort(x)[(len(x) - 1) // 2])
 
 
-def compare(trials, world, a, b, m):
+def compare(trials, world, a, b, m, intervals=False):
     """a vs b in one world for measure m; ``missing`` lists cells with < 2 usable trials.
 
     ``diff`` is mean(a) - mean(b) (for ``time_to``: the difference of the lower medians [s]), ``p`` the
-    one-sided test in the claim's direction, ``margin`` the difference in that direction.
+    one-sided test in the claim's direction, ``margin`` the difference in that direction. With
+    ``intervals`` a ``time_to`` difference gets its bootstrap interval too (a pre-registered family's
+    claims report every effect with one).
     """
     (xa, ra), (xb, rb) = sample(trials, world, a, m), sample(trials, world, b, m)
     missing = [missing_reason(trials, world, s, x.size) for s, x in ((a, xa), (b, xb)) if x.size < 2]
@@ -109,7 +112,7 @@ def compare(trials, world, a, b, m):
     if m.time_to is not None:
         diff = lower_median(xa) - lower_median(xb)
         p = logrank_sooner(xa, ra, xb, rb) if m.sign < 0 else logrank_sooner(xb, rb, xa, ra)
-        ci = (math.nan, math.nan)
+        ci = bootstrap_median_diff_ci(xa, xb) if intervals else (math.nan, math.nan)
     else:
         diff = float(xa.mean() - xb.mean())
         p = welch(xa, xb)[1] if m.sign > 0 else welch(xb, xa)[1]
@@ -186,17 +189,18 @@ def claims(trials, paper, alpha=ALPHA):
             if len(absent) == len(worlds):
                 absent = []
             tested = [w for w in worlds if w not in absent]
-            tests = [compare(trials, w, c['a'], b, m) for w in tested for b in against]
+            tests = [compare(trials, w, c['a'], b, m, bool(c.get('family'))) for w in tested for b in against]
         elif kind == 'gap':
             worlds, against = ['%s vs %s' % (c['world'], c['than_world'])], [c['b']]
             tests = [compare_gap(trials, c, m)]
         else:
             worlds, against = [c['world']], [c['b']]
-            tests = [compare(trials, c['world'], c['a'], c['b'], m)]
+            tests = [compare(trials, c['world'], c['a'], c['b'], m, bool(c.get('family')))]
         paper_diff = c.get('difference_pp')
         label = m.metric + (' @ %g s' % m.at if m.at is not None else
                             ', time to %g %%' % m.time_to if m.time_to is not None else '')
         r = {'claim': c.get('text', ''), 'kind': kind, 'metric': label, 'world': ', '.join(worlds),
+             'family': c.get('family'), 'p_holm': None,
              'a': c['a'], 'b': ', '.join(against), 'unit': unit_of(m), 'diff': math.nan, 'diff_ci': (math.nan, math.nan),
              'paper_diff_pp': None if paper_diff is None else float(paper_diff), 'paper_in_ci': None,
              'p': math.nan, 'holds': None, 'why': '', 'tests': []}
@@ -237,7 +241,23 @@ def claims(trials, paper, alpha=ALPHA):
                 ', '.join(absent), ', '.join(tested), 'holds' if r['holds'] else 'does not hold', r['why'])
             r['holds'] = None
         out.append(r)
-    return out
+    return family_wise(out, alpha)
+
+
+def family_wise(rows, alpha=ALPHA):
+    """A pre-registered file's claims (``family``) judged together: Holm-Bonferroni over the claims of
+    the family that could be tested; a claim holds when its adjusted p (``p_holm``) < alpha. Claims
+    without a family keep their verdicts."""
+    for family in dict.fromkeys(r['family'] for r in rows if r.get('family')):
+        tested = [r for r in rows if r.get('family') == family and r['holds'] is not None and not math.isnan(r['p'])]
+        for r, adjusted in zip(tested, holm([r['p'] for r in tested])):
+            r['p_holm'] = adjusted
+            raw = r['holds']
+            r['holds'] = adjusted < alpha
+            r['why'] = 'Holm-adjusted p = %.3g over the %d tested claims of %s (%s): %s' % (
+                adjusted, len(tested), family, 'holds' if r['holds'] else 'does not hold' if raw else 'fails already '
+                'before the correction', r['why'])
+    return rows
 
 
 def with_column(trials, metric):

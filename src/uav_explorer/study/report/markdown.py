@@ -115,6 +115,16 @@ def markdown(out_dir, trials, rows, claim_rows, others=(), other_strategies=None
             _num(c['p'], '%.3g'), verdicts[c['holds']], c['why']))
     if not claim_rows:
         lines.append('| (no claims in the paper file) | | | | | | | | | | |')
+    for family in dict.fromkeys(c['family'] for c in claim_rows if c.get('family')):
+        rows_f = [c for c in claim_rows if c.get('family') == family]
+        lines += ['', '## Pre-registered claims: %s (Holm–Bonferroni over its %d claims)' % (family, len(rows_f)), '',
+                  'Each claim one-sided at %g after the family-wise correction; its effect is the comparison the '
+                  'verdict rests on (for a claim over several worlds or rivals: the closest one), with its 95 %% '
+                  'bootstrap interval.' % ALPHA, '',
+                  '| claim | world | effect (95 % CI) | p | p (Holm) | verdict |', '|---|---|---|---|---|---|']
+        lines += ['| %s | %s | %s | %s | %s | %s |' % (c['claim'], c['world'], _measured(c['diff'], c['diff_ci'], c['unit']),
+                                                    _num(c['p'], '%.3g'), _num(c['p_holm'], '%.3g'),
+                                                    verdicts[c['holds']]) for c in rows_f]
     several = [c for c in claim_rows if len(c['tests']) > 1]
     if several:
         lines += ['', '## Every comparison of the claims that make several', '',

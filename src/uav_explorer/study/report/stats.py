@@ -135,3 +135,31 @@ def logrank_sooner(ta, ra, tb, rb):
         warnings.simplefilter('ignore', RuntimeWarning)
         p = float(stats.logrank(x, y, alternative='greater').pvalue)  # 'greater': x's events come sooner
     return exact if math.isnan(p) else p
+
+
+def holm(pvalues):
+    """Holm-Bonferroni step-down adjusted p-values (the family-wise correction), in the input's order:
+    the k-th smallest p times (m - k + 1), made non-decreasing, at most 1."""
+    p = np.asarray(pvalues, dtype=float)
+    order = np.argsort(p, kind='stable')
+    m = p.size
+    adjusted = np.minimum(1.0, np.maximum.accumulate((m - np.arange(m)) * p[order]))
+    out = np.empty(m)
+    out[order] = adjusted
+    return out.tolist()
+
+
+def bootstrap_median_diff_ci(a, b, seed=0, n=10000, level=0.95):
+    """Percentile-bootstrap interval of lower_median(a) - lower_median(b) (times to a level, a trial
+    that never got there counted at its end: an interval of the censored medians)."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    if a.size == 0 or b.size == 0:
+        return math.nan, math.nan
+    rng = np.random.default_rng(seed)
+
+    def lower_medians(x):
+        resampled = np.sort(x[rng.integers(0, x.size, (n, x.size))], axis=1)
+        return resampled[:, (x.size - 1) // 2]
+    diff = lower_medians(a) - lower_medians(b)
+    lo, hi = np.percentile(diff, [50 * (1 - level), 50 * (1 + level)])
+    return float(lo), float(hi)

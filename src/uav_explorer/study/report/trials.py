@@ -80,6 +80,9 @@ def load_paper(path=None):
         raise ValueError('%s: malformed paper file (not a mapping)' % path)
     paper.setdefault('table2', {})
     paper.setdefault('claims', [])
+    for c in paper['claims']:  # a pre-registered file names its family: its claims are corrected together
+        if isinstance(c, dict) and paper.get('family'):
+            c.setdefault('family', paper['family'])
     return paper
 
 
@@ -88,11 +91,21 @@ def ok_trials(trials, world, strategy):
             and t.get('status') == 'ok']
 
 
+def metric_value(trial, metric):
+    """A summary's value of `metric`, which may name a field inside another ('planning_time_ms.median');
+    None when the summary lacks it."""
+    value = trial
+    for key in metric.split('.'):
+        value = value.get(key) if isinstance(value, dict) else None
+    return value
+
+
 def cell_values(trials, world, strategy, metric):
     """(n,) values of metric over the ok trials of a cell (percent for fractions), skipping missing."""
     scale = 100.0 if metric in FRACTIONS else 1.0
-    return np.array([t[metric] * scale for t in ok_trials(trials, world, strategy)
-                     if isinstance(t.get(metric), (int, float)) and math.isfinite(t[metric])], dtype=float)
+    values = (metric_value(t, metric) for t in ok_trials(trials, world, strategy))
+    return np.array([v * scale for v in values if isinstance(v, (int, float)) and not isinstance(v, bool)
+                     and math.isfinite(v)], dtype=float)
 
 
 def layout(trials, paper=None):
