@@ -8,7 +8,7 @@ WS := $(TOP)/.ws
 ENV := source $(TOP)/env.sh &&
 ARGS ?=
 
-.PHONY: help setup apt venv build demo test unit rostest run sweep bench profile clean
+.PHONY: help setup setup-now apt venv build demo test unit rostest run sweep bench profile clean
 
 help:
 	@echo "make demo   one full trial, headless (set-up first if needed)"
@@ -19,7 +19,11 @@ help:
 	@echo "make bench  the benchmarks under bench/"
 	@echo "make profile  where one full trial's CPU goes (per process, py-spy's top functions)"
 
-setup: apt venv build
+# one set-up at a time (two `make run` in two terminals): the second waits, then finds nothing to do
+setup:
+	@mkdir -p $(WS) && flock $(WS)/.setup.lock $(MAKE) --no-print-directory setup-now
+
+setup-now: apt venv build
 
 # Debian packages: only when one is missing (apt-get update once, then install).
 apt:
@@ -44,21 +48,12 @@ $(VENV)/etc/dask/uav_explorer.yaml: $(VENV)/.requirements
 
 venv: apt $(VENV)/.requirements $(VENV)/etc/dask/uav_explorer.yaml
 
-# catkin workspace in an ignored folder. Its package folder holds a link to each top-level entry of
-# this checkout (not one link to the checkout itself: rosrun searches the package folder following
-# links, and would find the workspace's own copies of every script inside it).
+# catkin workspace in an ignored folder (deps/build_workspace.sh): its package folder holds a link to
+# each top-level entry of this checkout (not one link to the checkout itself: rosrun searches the
+# package folder following links, and would find the workspace's own copies of every script inside it),
+# and catkin_make runs only when an input of the build changed.
 build: venv
-	@[ ! -L $(WS)/src/uav_explorer ] || rm $(WS)/src/uav_explorer
-	@mkdir -p $(WS)/src/uav_explorer
-	@for f in $(TOP)/*; do case $${f##*/} in results|packages) ;; *) ln -sfn $$f $(WS)/src/uav_explorer/;; esac; done
-	@find $(WS)/src/uav_explorer -maxdepth 1 -xtype l -delete
-	@# the sibling packages the repository carries, each unless the system has it (Debian has no octomap_msgs)
-	@for p in $(TOP)/packages/*/; do n=$$(basename $$p); \
-	  if /usr/bin/python3 -c "import $$n.msg" 2>/dev/null && [ ! -L $(WS)/src/$$n ]; then continue; fi; \
-	  ln -sfn $${p%/} $(WS)/src/$$n; done
-	@cd $(WS) && catkin_make -DPYTHON_EXECUTABLE=$(VENV)/bin/python -DCATKIN_ENABLE_TESTING=ON \
-	    -DCMAKE_BUILD_TYPE=Release > $(WS)/build.log 2>&1 \
-	  || { tail -40 $(WS)/build.log; echo "setup: catkin_make failed (full log: .ws/build.log)"; exit 1; }
+	@bash $(TOP)/deps/build_workspace.sh $(TOP) $(WS) $(VENV)
 
 DEMO_OUT := $(TOP)/results/demo
 demo: setup

@@ -9,7 +9,10 @@
 - a full disk never gives a trial that looks good: the summary says "disk full" (or there is none)
   and the exit code is 1;
 - a node stopped with SIGSTOP for a while and resumed changes nothing (lock-step): the same
-  coverage.csv and map.bt as an undisturbed trial.
+  coverage.csv and map.bt as an undisturbed trial;
+- two trials started at once from two terminals each get a master of their own and end ok, with the
+  same files; a second trial roslaunched on a running trial's master is refused, saying how to run two,
+  and the first goes on.
 """
 import os
 import signal
@@ -153,6 +156,45 @@ class FaultsCheck(unittest.TestCase):
             self.assertNotIn('Traceback', text)
         finally:
             subprocess.run(['umount', '-l', disk])
+
+    def test_two_trials_at_once_each_on_its_own_master_both_end_ok_with_the_same_files(self):
+        a, b = os.path.join(self.root, 'first'), os.path.join(self.root, 'second')
+        env = {k: v for k, v in os.environ.items() if k != 'ROS_MASTER_URI'}   # as a user's fresh terminal
+        cmd = [sys.executable, '-m', 'uav_explorer.trial.command', 'duration:=12']
+        first = subprocess.Popen(cmd + ['out:=' + a], env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                 text=True)
+        time.sleep(4)
+        second = subprocess.Popen(cmd + ['out:=' + b], env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                  text=True)
+        for proc in (first, second):
+            text, _ = proc.communicate(timeout=300)
+            self.assertEqual(proc.returncode, 0, text[-3000:])
+        for name in ('coverage.csv', 'map.bt', 'reconstruction.ply'):
+            with open(os.path.join(a, name), 'rb') as fa, open(os.path.join(b, name), 'rb') as fb:
+                self.assertEqual(fa.read(), fb.read(), name)
+
+    def test_a_second_trial_on_a_running_trials_master_is_refused_and_the_first_goes_on(self):
+        port = trial_processes.free_port()
+        env = dict(os.environ, ROS_MASTER_URI='http://127.0.0.1:%d' % port)
+        launch = ['roslaunch', '-p', str(port), 'uav_explorer', 'experiment.launch', 'duration:=15']
+        first = subprocess.Popen(launch + ['out:=' + os.path.join(self.root, 'shared_first')], env=env,
+                                 stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        try:
+            deadline = time.monotonic() + 120
+            while time.monotonic() < deadline and subprocess.run(['rosnode', 'list'], env=env, capture_output=True,
+                                                                 text=True).stdout.count('/experiment_monitor') == 0:
+                time.sleep(1)
+            second = subprocess.run(launch + ['out:=' + os.path.join(self.root, 'shared_second')], env=env,
+                                    capture_output=True, text=True, timeout=120)
+            self.assertIn('is already running on the master', second.stdout + second.stderr)
+            self.assertIn('ns:=NAME', second.stdout + second.stderr)
+            text, _ = first.communicate(timeout=300)
+        finally:
+            if first.poll() is None:
+                first.kill()
+        s = trial_dir.read_summary(os.path.join(self.root, 'shared_first'))
+        self.assertIsNotNone(s, text[-3000:])
+        self.assertEqual(s['status'], 'ok', s.get('reason'))
 
     def test_a_node_stopped_and_resumed_changes_nothing(self):
         a, b = os.path.join(self.root, 'undisturbed'), os.path.join(self.root, 'stopped')

@@ -78,6 +78,22 @@ def test_a_full_disk_never_reports_a_map_as_saved(tmp_path, monkeypatch):
     assert not (out / 'map.bt').exists() and json.load(open(out / 'summary.json'))['status'] == 'failed'
 
 
+@pytest.mark.parametrize('name', ['reconstruction.ply', 'duck.ply', 'overview.png'])
+def test_a_promised_file_that_cannot_be_written_fails_the_trial_naming_it(tmp_path, monkeypatch, name):
+    real = files.write_atomic
+
+    def write(path, data):
+        if path.endswith(name):
+            raise OSError(errno.ENOSPC, 'No space left on device')
+        return real(path, data)
+    monkeypatch.setattr(files, 'write_atomic', write)
+    out = tmp_path / 'trial'
+    status, reason = engine(out).run()
+    assert status == 'failed' and reason.startswith(files.DISK_FULL + 'cannot write ') and name in reason
+    s = json.load(open(out / 'summary.json'))
+    assert s['status'] == 'failed' and s['reason'] == reason and not left_over(out)
+
+
 def trial(*args, **kw):
     return subprocess.run([sys.executable, '-m', 'uav_explorer.trial.command', 'engine:=inproc'] + list(args),
                           capture_output=True, text=True, timeout=300, **kw)

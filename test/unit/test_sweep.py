@@ -461,3 +461,16 @@ def test_first_seed_runs_fresh_seeds_and_the_trials_land_under_their_own_seed(fa
     assert (out / 'single_target' / 'frontier' / '10' / 'summary.json').is_file()
     with pytest.raises(sweep.SweepError, match='--first-seed must be >= 0'):
         sweep.run(args(out, '--first-seed', '-1'))
+
+
+def test_a_second_sweep_on_a_folder_is_refused_naming_the_owner(tmp_path):
+    import fcntl
+    out = tmp_path / 'study'
+    out.mkdir()
+    with open(out / '.sweep.lock', 'w') as held:
+        fcntl.flock(held, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        held.write('pid 4242 on somewhere since 2026-12-21 10:00:00\n')
+        held.flush()
+        a = sweep_args.parser().parse_args(['--worlds', 'single_target', '--strategies', 'frontier', '--out', str(out)])
+        with pytest.raises(sweep.SweepError, match=r'another sweep is running in it \(pid 4242 on somewhere since'):
+            sweep.run(a)

@@ -98,3 +98,26 @@ def test_descendants_and_marks_find_the_whole_tree():
     finally:
         trial_processes.kill_all([parent.pid] + trial_processes.descendants(parent.pid), 9)
         parent.wait()
+
+
+def test_the_last_sim_time_is_read_from_any_nodes_log_line():
+    import io
+    w = trial_launch_log.Watch(io.BytesIO(b''), io.StringIO())
+    w.parse('[INFO] [1797869029.542393, 12.350000]: octomap_server: map saved\n')
+    assert w.t == 12.35
+    w.parse('[ WARN] [1797869030.0, 13.0]: sim: collision\n')
+    w.parse('[INFO] [1797869029.5, 480.000000]: progress: t=480/570 s sim, RTF 2.8x\n')
+    w.parse('nothing of a stamp in it\n')
+    assert w.t == 480.0
+
+
+def test_a_killed_monitor_is_named_with_its_sim_time():
+    summary, code = trial_outcome.verdict(None, ('experiment_monitor', -9), False, 22.0)
+    assert code == trial_outcome.EXIT_FAILED and summary['reason'] == \
+        'experiment_monitor died (exit -9) at t=22.00 s and wrote no summary'
+
+
+def test_master_must_be_a_uri_and_is_the_trial_commands_own_argument():
+    with pytest.raises(trial_args.Refused, match='master:=localhost: expected a ROS master URI'):
+        trial_args.check_args({'master': 'localhost'})
+    assert trial_args.check_args({'master': 'http://127.0.0.1:11311'})['master'] == 'http://127.0.0.1:11311'

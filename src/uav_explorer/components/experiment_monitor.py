@@ -59,6 +59,12 @@ def seconds(ns):
     return float(ns // 1000000000) + float(ns % 1000000000) / 1e9
 
 
+def unwritten(name, folder, error):
+    """The reason of a trial whose file `name` could not be written (a full disk says so first)."""
+    return '%scannot write %s in %s: %s' % (files.disk_full(error) if isinstance(error, OSError) else '', name,
+                                          folder, error)
+
+
 def cluttered_settings(get_param, strategy, world=None, brake='auto'):
     """The cluttered-world settings this trial ran with, for summary.json.
 
@@ -289,7 +295,7 @@ class Recorder:
         except (OSError, ValueError) as e:
             return self.fail('the saved map cannot be read back: %s' % e)
         final = self.scorer.score(centers)
-        recon = self.write_reconstruction(centers)
+        recon, missing = self.write_reconstruction(centers)
         with self.lock:
             rows = self.filled_rows()
             last = rows[-1]
@@ -304,13 +310,19 @@ class Recorder:
                            planning_time_ms=self.planning_time())
             metrics.pop('t')
             trail = np.array(self.trail).reshape(-1, 3)
-        self.write_overview(centers, trail, rows)
+        missing = missing or self.write_overview(centers, trail, rows)
+        if missing:  # a promised file is missing: the trial is not ok, whatever its metrics
+            return self.write('failed', missing, metrics, rows)
         return self.write('ok', '', metrics, rows)
 
     def write_reconstruction(self, centers):
         """reconstruction.ply (the mesh of the saved map), targets/<name>.ply (its part at each target)
-        and their Tanks-and-Temples scores for summary.json. A mesh that cannot be written is logged
-        and scored anyway; the scores are results, the files are for viewing."""
+        and their Tanks-and-Temples scores for summary.json.
+
+        Returns:
+            (scores, reason): the scores, and '' or why a file could not be written (naming it); the
+            scores are computed either way, but a trial with a file missing is not ok.
+        """
         from uav_explorer.evaluation import reconstruction
         import logging
         mesh = reconstruction.mesh_from_voxels(centers, self.map_res)
@@ -322,17 +334,19 @@ class Recorder:
             out['targets'][name] = reconstruction.scores(reconstruction.sample(part, self.truth.density), pts,
                                                          truth_tree=self.truth.tree(name))
             written.append((os.path.join('targets', name + '.ply'), part))
-        try:
-            for rel, m in written:
+        for rel, m in written:
+            try:
                 os.makedirs(os.path.dirname(os.path.join(self.out, rel)), exist_ok=True)
                 files.write_atomic(os.path.join(self.out, rel), reconstruction.ply_bytes(m))
-        except (OSError, ValueError) as e:
-            logging.getLogger(__name__).warning('the reconstruction mesh was not written: %s', e)
-        return out
+            except (OSError, ValueError) as e:
+                reason = unwritten(rel, self.out, e)
+                logging.getLogger(__name__).error(reason)
+                return out, reason
+        return out, ''
 
     def write_overview(self, centers, trail, rows):
-        """overview.png: the map from above and the side, trail, targets, curves (a picture only: a
-        failure to draw it is logged, never a failed trial)."""
+        """overview.png: the map from above and the side, trail, targets, curves. Returns '' or why it
+        could not be written (the trial then fails: it promises the picture)."""
         import logging
         title = '%s, %s, seed %d' % (self.world.name, self.info['strategy'], self.info['seed'])
         try:
@@ -340,7 +354,10 @@ class Recorder:
             png = overview.render(self.world, centers, trail, rows, title)
             files.write_atomic(os.path.join(self.out, 'overview.png'), png)
         except (OSError, ValueError, RuntimeError) as e:
-            logging.getLogger(__name__).warning('no overview.png: %s', e)
+            reason = unwritten('overview.png', self.out, e)
+            logging.getLogger(__name__).error(reason)
+            return reason
+        return ''
 
     def fail(self, reason):
         """Writes what there is with status failed and the reason; returns ('failed', reason)."""

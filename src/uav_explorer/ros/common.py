@@ -89,9 +89,38 @@ class RosoutHandler(logging.Handler):
 
 
 def init_node(name):
-    """rospy.init_node, then the package's logger routed to rospy (INFO and up, see RosoutHandler)."""
+    """rospy.init_node, then the package's logger routed to rospy (INFO and up, see RosoutHandler).
+
+    A node of the same name already alive on the master is not shut down (as ROS would do on a second
+    registration): this one refuses to start, exit code 2, and says how to run two trials."""
+    refuse_a_namesake(name)
     rospy.init_node(name)
     route_package_logging()
+
+
+def refuse_a_namesake(name):
+    """Exits (code 2) when a live node of this node's resolved name is on the master: a second trial
+    started on the master of a running one would take the first one's nodes down."""
+    import socket
+    import xmlrpc.client
+    import rosgraph
+    import rosgraph.names
+    mappings = rosgraph.names.load_mappings(sys.argv)
+    full = rosgraph.names.ns_join(rosgraph.names.get_ros_namespace(argv=sys.argv), mappings.get('__name', name))
+    master = rosgraph.Master('/uav_explorer_startup')
+    try:
+        uri = master.lookupNode(full)
+    except (rosgraph.MasterError, socket.error, OSError):
+        return  # no such node, or no master yet (rospy waits for it)
+    try:
+        xmlrpc.client.ServerProxy(uri).getPid('/uav_explorer_startup')
+    except (socket.error, OSError, xmlrpc.client.Error):
+        return  # a registration left by a node that was killed: taking its name is fine
+    sys.stderr.write(
+        '[FATAL] %s: a node %s is already running on the master %s (another trial?); starting would shut it '
+        'down. Run a second trial on a master of its own (rosrun uav_explorer trial ..., which starts one; '
+        'or roslaunch -p PORT ...) or under a namespace (ns:=NAME).\n' % (name, full, rosgraph.get_master_uri()))
+    sys.exit(2)
 
 
 def route_package_logging(level=logging.INFO):

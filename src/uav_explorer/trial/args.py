@@ -2,6 +2,7 @@
 runs, with the defaults of experiment.launch (uav_explorer.trial.interface). ROS-free."""
 import math
 import os
+import re
 
 import yaml
 
@@ -11,7 +12,7 @@ from uav_explorer.trial import interface
 #: launch arguments that are booleans
 BOOLEANS = ('overwrite', 'gui', 'rviz', 'record')
 #: the trial command's own arguments, beside the ones experiment.launch declares: name -> (choices, default)
-OWN = {'engine': (('ros', 'inproc'), 'ros')}
+OWN = {'engine': (('ros', 'inproc'), 'ros'), 'master': (None, '')}
 #: what only the ROS graph does: refused with engine:=inproc when set to anything but these
 GRAPH_ONLY = {'gui': ('false', '0'), 'rviz': ('false', '0'), 'record': ('false', '0'), 'real_time_factor': ('0', '0.0')}
 #: the five every trial states in its summary and folder name; their defaults are experiment.launch's
@@ -56,8 +57,10 @@ def check_args(args):
     a = dict(args)
     for name, (choices, default) in OWN.items():
         a.setdefault(name, default)
-        if a[name] not in choices:
+        if choices is not None and a[name] not in choices:
             raise Refused('%s:=%s: expected one of %s' % (name, a[name], ', '.join(choices)))
+    if a['master'] and not re.match(r'^https?://[^/:]+:\d+/?$', a['master']):
+        raise Refused('master:=%s: expected a ROS master URI, http://HOST:PORT' % a['master'])
     if a['engine'] == 'inproc':
         for name, off in GRAPH_ONLY.items():
             if name in a and a[name].strip().lower() not in off:

@@ -86,9 +86,10 @@ class Owner:
 class Run:
     """One trial: roslaunch under this process, watched, stopped and cleaned up."""
 
-    def __init__(self, args, port=None, echo=None, pass_fds=()):
+    def __init__(self, args, port=None, echo=None, pass_fds=(), master=None):
         self.args = args
         self.port = port
+        self.master = master
         self.echo = echo or sys.stdout
         self.pass_fds = tuple(pass_fds)  # the owner lock, so roslaunch holds it too
         self.stopped = False
@@ -103,8 +104,10 @@ class Run:
     def start(self):
         env = dict(os.environ, PYTHONUNBUFFERED='1')
         env.setdefault(MARK, '%s:%d' % (socket.gethostname(), os.getpid()))
-        if self.port:
-            env['ROS_MASTER_URI'] = 'http://127.0.0.1:%d' % self.port
+        if self.port:  # a private master, and every node of it, on loopback only
+            env.update(ROS_MASTER_URI='http://127.0.0.1:%d' % self.port, ROS_IP='127.0.0.1', ROS_HOSTNAME='localhost')
+        elif self.master:
+            env['ROS_MASTER_URI'] = self.master
         prctl(PR_SET_CHILD_SUBREAPER, 1)
         self.proc = subprocess.Popen(self.command(), env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                                      stdin=subprocess.DEVNULL, pass_fds=self.pass_fds,
@@ -177,6 +180,7 @@ def run(items, port=None, echo=None, err=None):
         return EXIT_REFUSED
     echo = echo or sys.stdout
     engine = args.pop('engine', 'ros')
+    master = args.pop('master', '')
     echo.write('trial: running %s, %s, seed %s, %s s of sim time, into %s%s\n'
                % (args['world'], args['strategy'], args['seed'], args['duration'], out,
                   ' (in-process engine)' if engine == 'inproc' else ''))
@@ -186,7 +190,11 @@ def run(items, port=None, echo=None, err=None):
             return run_inproc(args, echo, err)
         finally:
             owner.release()
-    r = Run(args, port=port if port != 0 else free_port(), echo=echo, pass_fds=(owner.fd,))
+    if master:  # the user's own master (master:=URI): the trial shares it
+        port = None
+    elif port is None or port == 0:  # a master of its own, on a free port: two trials never meet
+        port = free_port()
+    r = Run(args, port=port, echo=echo, pass_fds=(owner.fd,), master=master or None)
     old = {s: signal.signal(s, r.stop) for s in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)}
     try:
         r.start()
@@ -242,8 +250,9 @@ def run_inproc(args, echo, err):
 def main(argv=None):
     ap = argparse.ArgumentParser(prog='trial', description=__doc__.split('\n\n')[0],
                                  epilog='Exit code: 0 ok, 1 the trial failed, 2 refused, 130 stopped.')
-    ap.add_argument('--port', type=int, default=None,
-                    help='run the trial on its own ROS master on this port (0: a free one)')
+    ap.add_argument('--port', type=int, default=0,
+                    help='the port of the trial\'s own ROS master (default 0: a free one); master:=URI runs it on '
+                    'a master that is already running instead')
     ap.add_argument('--die-with-parent', action='store_true',
                     help='stop the trial when the process that started this one dies')
     ap.add_argument('--orphan-cleanup', metavar='DIR',

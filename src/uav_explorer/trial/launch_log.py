@@ -20,13 +20,17 @@ OPTIONAL_DIED = re.compile(r'^\[(?P<name>[^\]]+)\] process has died \[pid \d+, e
 PROGRESS_AT = re.compile(r'progress: t=(?P<t>[0-9.]+)/')
 
 
+#: a rospy log line's stamps: [LEVEL] [wall, sim]: the node's sim time when it logged
+LOGGED_AT = re.compile(r'^\[\s*[A-Z]+\]\s*\[\s*\d+\.\d+,\s*(?P<t>\d+\.\d+)\]')
+
+
 class Watch:
     """Reads roslaunch's output: echoes it and remembers the first death and the last sim time."""
 
     def __init__(self, stream, echo):
         self.stream, self.echo = stream, echo
         self.death = None           # (node name, exit code or None for exit 0)
-        self.t = None               # [s] the last sim time the monitor reported
+        self.t = None               # [s] the last sim time a node logged (a progress line, any log line)
         self._pending = None
         self.thread = threading.Thread(target=self.run, daemon=True)
         self.thread.start()
@@ -42,9 +46,10 @@ class Watch:
             self.parse(line)
 
     def parse(self, line):
-        m = PROGRESS_AT.search(line)
-        if m:
-            self.t = float(m.group('t'))
+        for pattern in (PROGRESS_AT, LOGGED_AT):
+            m = pattern.search(line)
+            if m:
+                self.t = max(self.t or 0.0, float(m.group('t')))
         if self._pending is not None:
             m = DIED.search(line)
             if m or CLEAN in line:

@@ -4,6 +4,7 @@ import fcntl
 import json
 import os
 import signal
+import socket
 import sys
 import time
 import uuid
@@ -20,11 +21,18 @@ def run(a, stream=None):
     """Runs the sweep; returns the process exit code (0: every trial ok)."""
     stream = stream or sys.stdout
     check_args(a)
-    lock = open(os.path.join(a.out, '.sweep.lock'), 'w')
+    lock = open(os.path.join(a.out, '.sweep.lock'), 'a+')
     try:
         fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
     except OSError:
-        raise SweepError('--out %s: another sweep is running in it' % a.out)
+        lock.seek(0)
+        owner = lock.read().strip() or 'an unknown process'
+        lock.close()
+        raise SweepError('--out %s: another sweep is running in it (%s); wait for it or stop it' % (a.out, owner))
+    lock.seek(0)
+    lock.truncate()
+    lock.write('pid %d on %s since %s\n' % (os.getpid(), socket.gethostname(), time.strftime('%Y-%m-%d %H:%M:%S')))
+    lock.flush()
     record = trial_dir.read_json(os.path.join(a.out, 'sweep.json')) or {'settings': settings_of(a), 'runs': []}
     trials = [Trial(a.out, w, s, seed, a) for w, s, seed in plan(a.worlds, a.strategies, a.seeds, a.first_seed)]
     todo = [t for t in trials if not is_done(trial_dir.read_summary(t.dir), a.duration)]
