@@ -63,3 +63,18 @@ def test_a_node_acknowledging_at_its_ticks_owes_the_last_tick_only():
     assert b.blocking(200 * MS, 0)              # owes the 200 ms tick
     b.update('controller', Ack(stamp=200 * MS, period=100 * MS))
     assert b.blocking(200 * MS, 0) == [] and b.blocking(250 * MS, 0) == []
+
+
+def test_a_node_that_joins_late_is_due_only_after_it_joined():
+    b = Barrier([], dynamic=True)
+    b.update('laser_to_cloud', Ack(stamp=0), now=350_000_000)   # ready, at t = 0.35 s of a sim running free
+    assert b.blocking(350_000_000, 0) == []                       # the scans before 0.35 never reached it
+    assert b.blocking(400_000_000, 0) == [('laser_to_cloud', 'has handled up to 0.000 s')]
+    b.update('laser_to_cloud', Ack(stamp=400_000_000))
+    assert b.blocking(400_000_000, 0) == []
+
+
+def test_a_listed_node_is_due_from_the_first_sync_point():
+    b = Barrier(['occupancy_grid'])
+    b.update('occupancy_grid', Ack(stamp=0), now=350_000_000)
+    assert b.blocking(50_000_000, 0) == [('occupancy_grid', 'has handled up to 0.000 s')]

@@ -227,7 +227,8 @@ def lookup_transform(buffer, target, source, stamp, timeout):
     """tf2 lookup at `stamp`, waiting up to `timeout` seconds of WALL time.
 
     tf2_ros.Buffer's own timeout sleeps on ROS time, which stands still while the lock-stepped
-    sim waits for this very node: it would never return. This polls the buffer instead.
+    sim waits for this very node: it would never return. This polls the buffer instead. A stamp older
+    than the oldest transform the buffer holds fails at once: it would never come.
 
     Returns:
         geometry_msgs/TransformStamped.
@@ -237,7 +238,9 @@ def lookup_transform(buffer, target, source, stamp, timeout):
     """
     deadline = time.monotonic() + timeout
     while True:
-        ok = buffer.can_transform_core(target, source, stamp)[0]
-        if ok or time.monotonic() >= deadline or rospy.is_shutdown():
+        ok, why = buffer.can_transform_core(target, source, stamp)[:2]
+        # a stamp older than everything the buffer holds (a node that joined late, behind its backlog)
+        # will never come: the lookup fails now, not after the timeout
+        if ok or 'into the past' in str(why) or time.monotonic() >= deadline or rospy.is_shutdown():
             return buffer.lookup_transform_core(target, source, stamp)
         time.sleep(0.0005)

@@ -15,6 +15,9 @@ for every listed node n:
 3. the sim has received at least n.commands messages on cmd_vel, so the command computed for t
    is the one applied after t.
 
+A node that joins after the start (it acknowledges without being listed) is due only at the sync
+points after the sim time it joined at: the inputs published before it subscribed never reach it.
+
 lag[n] is 0 unless the sim's ~lag gives a node some slack: a pure consumer whose output never
 feeds back into the flight (octomap_server) may then work through its queue on the other core
 while the sim goes on, at most lag[n] seconds behind — back-pressure still, and still exact,
@@ -50,17 +53,27 @@ class Barrier:
         self.acks = {n: None for n in nodes}
         self.dynamic = dynamic
         self.lag = dict(lag or {})
+        #: node -> the sim time [ns] it joined at (0 for the listed ones): a node that joins late can
+        #: handle only the inputs published after it subscribed, so it is due only at later sync points
+        self.joined = {n: 0 for n in nodes}
 
     @property
     def nodes(self):
         return list(self.acks)
 
-    def update(self, node, ack):
-        """Records an ack; ignores unlisted nodes unless dynamic. Acks never move backwards."""
+    def update(self, node, ack, now=0):
+        """Records an ack; ignores unlisted nodes unless dynamic. Acks never move backwards.
+
+        Args:
+            now (int): the sim's time [ns] as the ack arrives: an unlisted node joins then (its first
+                ack says every input of it is connected, so whatever the sim publishes from now on
+                reaches it; what went out before cannot).
+        """
         if node not in self.acks:
             if not self.dynamic:
                 return False
             self.acks[node] = None
+            self.joined[node] = int(now)
         old = self.acks[node]
         if old is not None:
             ack.stamp = max(ack.stamp, old.stamp)
@@ -88,7 +101,7 @@ class Barrier:
         for n, a in self.acks.items():
             if a is None:
                 out.append((n, 'not ready'))
-            elif a.clocked and a.stamp < _due(t - self.lag.get(n, 0), a.period):
+            elif a.clocked and t > self.joined.get(n, 0) and a.stamp < _due(t - self.lag.get(n, 0), a.period):
                 out.append((n, 'has handled up to %.3f s' % (a.stamp * 1e-9)))
             if a is not None and a.upstream:
                 up = self.acks.get(a.upstream)

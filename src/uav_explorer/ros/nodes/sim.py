@@ -78,7 +78,7 @@ class SimNode:
                            conversions.stamp_ns(msg.consumed), msg.commands, msg.clocked,
                            conversions.stamp_ns(msg.period))
         with self.cond:
-            if self.barrier.update(msg.node, ack):
+            if self.barrier.update(msg.node, ack, now=self.sim.stamp_ns):
                 self.cond.notify_all()
 
     def publish_time(self, ns):
