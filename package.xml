@@ -46,6 +46,8 @@
   <exec_depend>python3-numba</exec_depend>
   <exec_depend>python3-pybullet-pip</exec_depend>
   <exec_depend>python3-trimesh-pip</exec_depend>
+  <!-- the sweep's TLS certificates (uav_explorer.study.sweep.tls): a cluster that lets in only its own -->
+  <exec_depend>python3-cryptography</exec_depend>
   <!-- pip: octomap-python (module octomap): the OctoMap library's Python binding; no rosdep key -->
   <!-- pip: dask (module dask): a sweep's trials as tasks; no rosdep key -->
   <!-- pip: distributed (module distributed): the sweep's cluster; no rosdep key -->

@@ -7,8 +7,6 @@ import re
 import sys
 import xml.etree.ElementTree as ET
 
-import pytest
-
 from uav_explorer.core import resources
 
 #: the MD5 sums in upstream octomap_msgs 0.3's generated code (rosserial's ros_lib headers of it carry
@@ -27,6 +25,7 @@ DECLARED_AS = {'numpy': 'python3-numpy', 'scipy': 'python3-scipy', 'matplotlib':
                'pybullet': 'python3-pybullet-pip', 'pybullet_data': 'python3-pybullet-pip', 'trimesh': 'python3-trimesh-pip', 'yaml': 'python3-yaml',
                'rospkg': 'python3-rospkg', 'octomap': 'pip:octomap-python', 'dask': 'pip:dask',
                'distributed': 'pip:distributed', 'elkai': 'pip:elkai', 'ortools': 'pip:ortools',
+               'cryptography': 'python3-cryptography',
                'rospy': 'rospy', 'roslaunch': 'roslaunch', 'rosbag': 'rosbag', 'tf2_ros': 'tf2_ros',
                'tf2_py': 'tf2_py', 'genpy': 'rospy', 'rosgraph': 'rosgraph'}
 MESSAGE_PACKAGES = ('std_msgs', 'geometry_msgs', 'nav_msgs', 'sensor_msgs', 'std_srvs', 'visualization_msgs',

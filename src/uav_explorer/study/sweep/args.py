@@ -5,8 +5,6 @@ import json
 import os
 import tempfile
 
-import yaml
-
 from uav_explorer.core.world import WorldError, load_world, world_names
 from uav_explorer.evaluation import trial_dir
 from uav_explorer.planning import strategies
@@ -36,7 +34,8 @@ def check_args(a):
 
     Raises:
         SweepError: an unknown world or strategy (with the valid names), seeds/jobs/duration out of
-            range, an unwritable DIR, or a DIR holding trials of other settings.
+            range, ``--tls`` without a tls:// scheduler (or a tls:// one without it, or its certificates
+            missing), an unwritable DIR, or a DIR holding trials of other settings.
     """
     for w in a.worlds:
         try:
@@ -60,6 +59,7 @@ def check_args(a):
         raise SweepError('--jobs must be at least 1, got %d' % a.jobs)
     if not a.duration > 0:
         raise SweepError('--duration must be a positive number of sim seconds, got %g' % a.duration)
+    check_tls(a)
     try:
         os.makedirs(a.out, exist_ok=True)
         tempfile.NamedTemporaryFile(dir=a.out, prefix='.probe-').close()
@@ -82,6 +82,55 @@ def check_args(a):
             if s is not None and s.get('status') == 'ok' and not same_duration(s, a.duration):
                 raise SweepError('--out %s holds a trial of duration %s s (%s), not %g s: use another DIR'
                                  % (a.out, s.get('duration'), root, a.duration))
+
+
+def scheduler_address(a):
+    """The address of ``--scheduler``, or the one in ``--scheduler-file`` (None if neither, or if the file
+    cannot be read: the cluster reports that)."""
+    if getattr(a, 'scheduler', None):
+        return a.scheduler
+    if getattr(a, 'scheduler_file', None):
+        try:
+            with open(a.scheduler_file) as f:
+                return json.load(f).get('address')
+        except (OSError, ValueError, AttributeError):
+            return None
+    return None
+
+
+def check_tls(a):
+    """``--tls DIR`` and the scheduler's address agree: with it, a ``tls://`` scheduler and a folder of
+    readable certificates (uav_explorer.study.sweep.tls); without it, no ``tls://`` scheduler.
+
+    Raises:
+        SweepError: naming the option, and the file where a certificate is missing or unusable.
+    """
+    # imported here: python -m uav_explorer.study.sweep.tls imports this package (and so this module) first
+    from uav_explorer.study.sweep import tls
+    folder = getattr(a, 'tls', None)
+    address = scheduler_address(a)
+    if getattr(a, 'scheduler', None):
+        given = '--scheduler'
+    elif getattr(a, 'scheduler_file', None):
+        given = '--scheduler-file %s: its address' % a.scheduler_file
+    else:
+        given = None
+    scheme = address.split('://')[0].lower() if address and '://' in address else 'tcp' if address else None
+    if not folder:
+        if scheme == 'tls':
+            raise SweepError('%s %s is a TLS scheduler: pass --tls DIR, the folder of its certificates '
+                             '(python -m uav_explorer.study.sweep.tls DIR)' % (given, address))
+        return
+    if not given:
+        raise SweepError('--tls %s is for a running TLS scheduler (--scheduler tls://HOST:PORT); the embedded '
+                         'cluster is in-process and needs none' % folder)
+    if scheme is not None and scheme != 'tls':
+        raise SweepError('--tls %s: %s %s is not a tls:// address; a scheduler started with the certificates '
+                         'listens on tls://HOST:PORT' % (folder, given, address))
+    try:
+        a.tls_files = tls.check_folder(folder)
+    except tls.TLSError as e:
+        raise SweepError('--tls %s: %s' % (folder, e))
 
 
 def read_nbv_params(path, worlds, names):
@@ -132,9 +181,13 @@ def parser():
                     help='trials at a time on the embedded local cluster (with --scheduler: the workers decide)')
     where = ap.add_mutually_exclusive_group()
     where.add_argument('--scheduler', metavar='tcp://HOST:PORT',
-                       help='run the trials on this Dask scheduler\'s workers (dask worker ... --resources trial=N)')
+                       help='run the trials on this Dask scheduler\'s workers (dask worker ... --resources trial=N); '
+                       'tls://HOST:PORT with --tls')
     where.add_argument('--scheduler-file', metavar='FILE', help='the same, with the scheduler named in FILE '
                        '(dask scheduler --scheduler-file FILE)')
+    ap.add_argument('--tls', metavar='DIR',
+                    help='connect to a TLS scheduler (tls://HOST:PORT) with the CA, certificate and key in DIR, '
+                    'written by python -m uav_explorer.study.sweep.tls DIR: only machines holding them get in')
     ap.add_argument('--worker-wait', type=float, default=30.0,
                     help='[s] to wait for a worker offering the resource trial before giving up')
     ap.add_argument('--out', required=True, help='the sweep directory (trials, logs, report)')

@@ -12,13 +12,22 @@ from uav_explorer.study.sweep.args import SweepError
 CONNECT_TIMEOUT = 10
 
 
+#: Where the embedded cluster listens. processes=False: scheduler, worker and client talk in-process
+#: (inproc://), no port at all. But each still starts an HTTP server (health, prometheus, info pages;
+#: no dashboard), on every interface by default: the scheduler's on 8787 (or any port if taken), the
+#: worker's on any port. Bound here to loopback, on a free port.
+LOCAL_LISTEN = {'dashboard_address': None, 'scheduler_kwargs': {'dashboard_address': '127.0.0.1:0'},
+                'worker_dashboard_address': '127.0.0.1:0'}
+
+
 #: [s] for the running trials to stop after Ctrl-C (each stops its roslaunch) before they are cancelled
 STOP_WAIT = 60.0
 
 
 class Cluster:
-    """The Dask cluster trials run on: an embedded local one (``--jobs J``: J trials at once) or a
-    running one (``--scheduler`` / ``--scheduler-file``), whose workers offer the resource ``trial``.
+    """The Dask cluster trials run on: an embedded local one (``--jobs J``: J trials at once; in-process,
+    see LOCAL_LISTEN) or a running one (``--scheduler`` / ``--scheduler-file``, with ``--tls DIR`` a TLS
+    one), whose workers offer the resource ``trial``.
 
     Raises (from the constructor):
         SweepError: the scheduler cannot be reached within CONNECT_TIMEOUT (naming the address), or
@@ -32,13 +41,20 @@ class Cluster:
         self.local = None
         self.where = a.scheduler or a.scheduler_file
         if self.where:
+            security = None
+            if getattr(a, 'tls', None):   # the sweep shows the cluster's certificate, trusts only its CA
+                from uav_explorer.study.sweep import tls   # not at the top: python -m ...sweep.tls imports this package
+                try:
+                    security = tls.security(a.tls)
+                except tls.TLSError as e:
+                    raise SweepError('--tls %s: %s' % (a.tls, e))
             try:
                 if a.scheduler:
-                    self.client = Client(a.scheduler, timeout=CONNECT_TIMEOUT)
+                    self.client = Client(a.scheduler, timeout=CONNECT_TIMEOUT, security=security)
                 else:
                     if not os.path.isfile(a.scheduler_file):
                         raise SweepError('--scheduler-file %s: no such file' % a.scheduler_file)
-                    self.client = Client(scheduler_file=a.scheduler_file, timeout=CONNECT_TIMEOUT)
+                    self.client = Client(scheduler_file=a.scheduler_file, timeout=CONNECT_TIMEOUT, security=security)
             except SweepError:
                 raise
             except Exception as e:  # OSError, TimeoutError, a malformed address or file
@@ -52,7 +68,7 @@ class Cluster:
             with open(resources.config('dask.yaml')) as f:
                 dask.config.update(dask.config.config, yaml.safe_load(f), priority='new')
             self.local = LocalCluster(n_workers=1, threads_per_worker=a.jobs, processes=False,
-                                      resources={'trial': a.jobs}, dashboard_address=None)
+                                      resources={'trial': a.jobs}, **LOCAL_LISTEN)
             self.client = Client(self.local)
             self.where = 'an embedded local cluster'
         deadline = time.monotonic() + a.worker_wait
