@@ -29,10 +29,12 @@ def run(a, stream=None):
         owner = lock.read().strip() or 'an unknown process'
         lock.close()
         raise SweepError('--out %s: another sweep is running in it (%s); wait for it or stop it' % (a.out, owner))
-    lock.seek(0)
-    lock.truncate()
-    lock.write('pid %d on %s since %s\n' % (os.getpid(), socket.gethostname(), time.strftime('%Y-%m-%d %H:%M:%S')))
-    lock.flush()
+    try:  # who holds it, for a second sweep's refusal (unbuffered: on a full disk the lock holds without it)
+        os.ftruncate(lock.fileno(), 0)
+        os.pwrite(lock.fileno(), ('pid %d on %s since %s\n' % (os.getpid(), socket.gethostname(),
+                                                              time.strftime('%Y-%m-%d %H:%M:%S'))).encode(), 0)
+    except OSError:
+        pass
     record = trial_dir.read_json(os.path.join(a.out, 'sweep.json')) or {'settings': settings_of(a), 'runs': []}
     trials = [Trial(a.out, w, s, seed, a) for w, s, seed in plan(a.worlds, a.strategies, a.seeds, a.first_seed)]
     todo = [t for t in trials if not is_done(trial_dir.read_summary(t.dir), a.duration)]
