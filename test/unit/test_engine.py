@@ -125,3 +125,18 @@ def test_the_trial_command_exits_0_for_an_ok_trial_and_130_when_stopped(tmp_path
     assert proc.returncode == 130, err
     s = json.load(open(tmp_path / 'stop' / 'summary.json'))
     assert s['status'] == 'failed' and s['reason'].startswith('interrupted at t=')
+
+
+def test_a_ctrl_c_while_the_engine_is_being_built_stops_the_trial_with_exit_130(tmp_path):
+    proc = subprocess.Popen([sys.executable, '-m', 'uav_explorer.trial.command', 'engine:=inproc',
+                             'out:=%s' % (tmp_path / 'stop'), 'duration:=300'], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    while not os.path.exists(tmp_path / 'stop' / '.lock') and time.monotonic() < deadline:
+        time.sleep(0.01)
+    proc.send_signal(signal.SIGINT)  # the folder is taken: the scorer and the simulator are being built
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err
+    assert 'Traceback' not in err
+    s = json.load(open(tmp_path / 'stop' / 'summary.json'))
+    assert s['status'] == 'failed' and s['reason'].startswith('interrupted at t=')

@@ -222,21 +222,23 @@ def run(items, port=None, echo=None, err=None):
 
 def run_inproc(args, echo, err):
     """The trial in this process (uav_explorer.engine): the same checks, files and exit codes."""
-    import logging
-    from uav_explorer.core import params
-    from uav_explorer.core.world import WorldError
-    from uav_explorer.engine import launch
-    from uav_explorer.engine.trial import Engine
-    logging.basicConfig(level=logging.INFO, format='[%(levelname)s] %(name)s: %(message)s', stream=echo)
-    logging.getLogger('uav_explorer').setLevel(logging.INFO)
-    try:
-        engine = Engine(launch.load(args), say=lambda text: (echo.write(text + '\n'), echo.flush()))
-    except (params.ParamError, WorldError, trial_dir.TrialExists, OSError, ValueError) as e:
-        err.write('trial: refused: %s\n' % e)
-        return EXIT_REFUSED
+    # a Ctrl-C while the engine is loaded and built (the scorer's grids take seconds) stops the trial
+    # at its first step, as one during the run does: exit code 130 and a summary that says stopped
     asked = []
     old = {s: signal.signal(s, lambda *_: asked.append(1)) for s in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)}
     try:
+        import logging
+        from uav_explorer.core import params
+        from uav_explorer.core.world import WorldError
+        from uav_explorer.engine import launch
+        from uav_explorer.engine.trial import Engine
+        logging.basicConfig(level=logging.INFO, format='[%(levelname)s] %(name)s: %(message)s', stream=echo)
+        logging.getLogger('uav_explorer').setLevel(logging.INFO)
+        try:
+            engine = Engine(launch.load(args), say=lambda text: (echo.write(text + '\n'), echo.flush()))
+        except (params.ParamError, WorldError, trial_dir.TrialExists, OSError, ValueError) as e:
+            err.write('trial: refused: %s\n' % e)
+            return EXIT_REFUSED
         status, reason = engine.run(stop=lambda: bool(asked))
     finally:
         for s, h in old.items():
