@@ -14,6 +14,7 @@
   <arg name="rviz" default="false"/>
   <arg name="record" default="false" doc="write run.bag in out"/>
   <arg name="real_time_factor" default="0"/>
+  <arg name="sealed" default="true" doc="every node lets in only what the trial's own nodes publish (ROS gives each message its sender); false lets your own nodes publish into the trial. Messages with NaN or inf where a number must be finite, or with a zero, future or old stamp, are dropped either way (docs/faults.md)"/>
   <arg name="ns" default="" doc="run the whole trial under /NAME: its topics, services and parameters, and its frames NAME/base_link and NAME/laser0_frame (tf_prefix); /clock, /tf, /tf_static and /rosout stay global"/>
   <!-- nodes run in ROS_HOME: a relative `out` means relative to where roslaunch was typed -->
   <arg name="out_dir" value="$(eval arg('out') if arg('out').startswith('/') else env('PWD') + '/' + arg('out'))"/>
@@ -24,6 +25,7 @@
 
   <group ns="$(eval arg('ns') or '/')">
   <param if="$(eval arg('ns') != '')" name="tf_prefix" value="$(arg ns)"/>
+  <param name="sealed" value="$(arg sealed)"/>
   <include file="$(find uav_explorer)/launch/sim.launch">
     <arg name="world" value="$(arg world)"/>
     <arg name="gui" value="$(arg gui)"/>

@@ -92,10 +92,10 @@ MACHINE = ('wall_s', 'rtf', 'versions', 'world_file', 'engine', 'components_cpu_
 SAME_FILES = ('summary.json', 'coverage.csv', 'map.bt', 'reconstruction.ply', 'overview.png')
 
 
-def differences(a, b):
+def differences(a, b, ignore=()):
     """What differs between two trial directories of the same world, strategy and seed (an empty list:
     the same trial): the files of SAME_FILES and targets/*.ply byte for byte, summary.json field for
-    field (in order) but for MACHINE."""
+    field (in order) but for MACHINE and the fields named in `ignore`."""
     out = []
     names = set(SAME_FILES) - {'summary.json'}
     for folder in (a, b):
@@ -112,9 +112,10 @@ def differences(a, b):
         sa, sb = (read_object(os.path.join(d, 'summary.json')) for d in (a, b))
     except (OSError, ValueError):
         return out + ['summary.json (missing)']
-    strip = [[(k, v) for k, v in s.items() if k not in MACHINE] for s in (sa, sb)]
+    skip = set(MACHINE) | set(ignore)
+    strip = [[(k, v) for k, v in s.items() if k not in skip] for s in (sa, sb)]
     if strip[0] != strip[1]:
         keys = [k for k, _ in strip[0]]
-        changed = sorted({k for k in set(sa) | set(sb) if k not in MACHINE and sa.get(k) != sb.get(k)})
+        changed = sorted({k for k in set(sa) | set(sb) if k not in skip and sa.get(k) != sb.get(k)})
         out.append('summary.json (%s)' % (', '.join(changed) if changed else 'field order: %s' % keys))
     return out

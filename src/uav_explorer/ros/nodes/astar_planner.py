@@ -9,6 +9,7 @@ from uav_explorer.components.astar_planner import PARAMS
 from uav_explorer.msg import RegionGrid
 from uav_explorer.ros import conversions
 from uav_explorer.ros.common import init_node, read_params
+from uav_explorer.ros.door import Door, grid_numbers
 from uav_explorer.srv import PlanPath, PlanPathResponse
 
 
@@ -37,10 +38,13 @@ class AstarPlanner:
         self.grids = {}
         self.newest = None
         self.cond = threading.Condition()
+        self.door = Door()
         rospy.Subscriber('region_grid', RegionGrid, self.on_grid, queue_size=None)
         rospy.Service('plan_path', PlanPath, self.on_plan)
 
     def on_grid(self, msg):
+        if not self.door.admit(msg, 'region_grid', 'occupancy_grid', msg.header.stamp, grid_numbers(msg)):
+            return
         ns = conversions.stamp_ns(msg.header.stamp)
         with self.cond:
             self.grids[ns] = msg

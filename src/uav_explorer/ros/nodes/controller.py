@@ -11,6 +11,7 @@ from uav_explorer.components.controller import PARAMS, Follower
 from uav_explorer.msg import RegionGrid
 from uav_explorer.ros import conversions
 from uav_explorer.ros.common import Acknowledger, fatal, init_node, read_params
+from uav_explorer.ros.door import Door, grid_numbers, odometry_numbers, path_numbers
 
 
 class ControllerNode:
@@ -37,6 +38,7 @@ class ControllerNode:
         # plan and state callbacks run on different threads: one at a time, so the last command
         # published for a tick is always the one computed from that tick's state and the newest plan
         self.lock = threading.Lock()
+        self.door = Door()
         self.plan_sub = rospy.Subscriber('plan', Path, self.on_plan, queue_size=None, tcp_nodelay=True)
         self.state_sub = rospy.Subscriber('ground_truth/state', Odometry, self.on_state, queue_size=None,
                                           tcp_nodelay=True)
@@ -55,11 +57,15 @@ class ControllerNode:
         self.ack.ack(stamp_ns, consumed_ns=consumed_ns, commands=self.core.commands)
 
     def on_plan(self, msg):
+        if not self.door.admit(msg, 'plan', 'nbv_planner', msg.header.stamp, path_numbers(msg)):
+            return
         plan = (conversions.stamp_ns(msg.header.stamp), conversions.path_points(msg), conversions.plan_yaw(msg))
         with self.lock:
             self.core.take_plan(*plan)
 
     def on_grid(self, msg):
+        if not self.door.admit(msg, 'region_grid', 'occupancy_grid', msg.header.stamp, grid_numbers(msg)):
+            return
         try:
             status, _, _, origin, res = conversions.region_grid_arrays(msg)
             grid = (status == RegionGrid.OCCUPIED, origin, res)
@@ -71,6 +77,8 @@ class ControllerNode:
             self.core.take_grid(conversions.stamp_ns(msg.header.stamp), grid)
 
     def on_state(self, msg):
+        if not self.door.admit(msg, 'ground_truth/state', 'sim', msg.header.stamp, odometry_numbers(msg)):
+            return  # never acknowledged: the sim waits for the states it published
         ns = conversions.stamp_ns(msg.header.stamp)
         state = (None, None, None)  # only a control tick's state is used
         if ns % self.core.period == 0:

@@ -17,6 +17,8 @@ from uav_explorer.evaluation import trial_dir
 from uav_explorer.msg import Collision, Counter, Coverage, Decision
 from uav_explorer.ros import conversions
 from uav_explorer.ros.common import Acknowledger, call_service, fatal, init_node, load_world_or_exit, read_params
+from uav_explorer.ros import door as door_mod
+from uav_explorer.ros.door import Door, odometry_numbers
 from uav_explorer.srv import SaveMap
 
 
@@ -63,8 +65,9 @@ class ExperimentMonitor:
         self.stall_timeout = P['stall_timeout']
         self.service_timeout = P['service_timeout']
         self.save_timeout = P['save_timeout']
+        self.door = Door()
         try:
-            self.recorder = Recorder(P, self.world, out, info, say=rospy.loginfo)
+            self.recorder = Recorder(P, self.world, out, info, say=rospy.loginfo, extra=self.inputs_dropped)
         except (trial_dir.TrialExists, OSError) as e:
             fatal('out: %s' % e)
         self.out = out
@@ -79,20 +82,35 @@ class ExperimentMonitor:
         Acknowledger(subs, clocked=False)
         rospy.on_shutdown(self.on_shutdown)
 
+    def inputs_dropped(self):
+        """The summary's ``inputs_dropped`` ({node: {reason: n}}), only when some node dropped a message."""
+        counts = door_mod.collected(rospy.get_namespace(), {self.door.node: self.door.gate.dropped})
+        return {'inputs_dropped': counts} if counts else {}
+
     def on_state(self, msg):
+        if not self.door.admit(msg, 'ground_truth/state', 'sim', msg.header.stamp, odometry_numbers(msg)):
+            return
         self.recorder.on_state(conversions.stamp_ns(msg.header.stamp), conversions.odometry_position(msg))
 
     def on_collision(self, msg):
         p = msg.position
+        if not self.door.admit(msg, 'collisions', 'sim', msg.header.stamp, (p.x, p.y, p.z)):
+            return
         self.recorder.on_collision(conversions.stamp_ns(msg.header.stamp), msg.count, msg.other, (p.x, p.y, p.z))
 
     def on_replans(self, msg):
+        if not self.door.admit(msg, 'replans', 'nbv_planner', msg.header.stamp):
+            return
         self.recorder.on_replans(conversions.stamp_ns(msg.header.stamp), msg.count)
 
     def on_decision(self, msg):
+        if not self.door.admit(msg, 'decisions', 'nbv_planner', msg.header.stamp, (msg.planning_time,)):
+            return
         self.recorder.on_decision(conversions.stamp_ns(msg.header.stamp), msg.planning_time)
 
     def on_centers(self, msg):
+        if not self.door.admit(msg, 'octomap_point_cloud_centers', 'octomap_server', msg.header.stamp):
+            return
         try:
             centers, _ = conversions.cloud_arrays(msg)
         except ValueError as e:
@@ -101,6 +119,9 @@ class ExperimentMonitor:
         self.recorder.on_centers(conversions.stamp_ns(msg.header.stamp), centers)
 
     def on_coverage(self, msg):
+        if not self.door.admit(msg, 'coverage', 'occupancy_grid', msg.header.stamp,
+                               (msg.mesh_coverage, msg.cell_coverage)):
+            return
         self.recorder.on_coverage(conversions.stamp_ns(msg.header.stamp), msg.mesh_coverage, msg.cell_coverage)
 
     def run(self):

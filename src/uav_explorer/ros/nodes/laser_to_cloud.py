@@ -8,6 +8,7 @@ from sensor_msgs.msg import PointCloud2
 from uav_explorer.components.laser_to_cloud import PARAMS, ScanToCloud, scan_problem
 from uav_explorer.ros import conversions
 from uav_explorer.ros.common import Acknowledger, init_node, lookup_transform, read_params, tf_inputs
+from uav_explorer.ros.door import Door, GuardedListener, scan_numbers
 
 
 class LaserToCloud:
@@ -37,8 +38,9 @@ class LaserToCloud:
         self.frame_id = P['frame_id']
         self.tf_timeout = P['tf_timeout']
         self.core = ScanToCloud()
+        self.door = Door()
         self.buffer = tf2_ros.Buffer(cache_time=rospy.Duration(30.0))
-        self.listener = tf2_ros.TransformListener(self.buffer)
+        self.listener = GuardedListener(self.buffer, self.door)
         self.pub = rospy.Publisher('cloud', PointCloud2, queue_size=None, tcp_nodelay=True)
         self.sub = rospy.Subscriber('scan', conversions.NumpyLaserScan, self.on_scan, queue_size=None,
                                     tcp_nodelay=True)
@@ -47,6 +49,8 @@ class LaserToCloud:
         self.skipped_scans = 0
 
     def on_scan(self, msg):
+        if not self.door.admit(msg, 'scan', 'sim', msg.header.stamp, scan_numbers(msg)):
+            return  # never acknowledged: the sim waits for the scans it published, not for these
         ns = conversions.stamp_ns(msg.header.stamp)
         try:
             cloud = self.convert(msg)

@@ -17,6 +17,7 @@ from uav_explorer.planning.view import CellMap
 from uav_explorer.ros import conversions
 from uav_explorer.ros.common import (Acknowledger, call_service, fatal, init_node, load_world_or_exit,
                                      lookup_transform, read_params, robot_frame, tf_inputs)
+from uav_explorer.ros.door import Door, GuardedListener, grid_numbers, scan_numbers
 from uav_explorer.srv import PlanPath
 
 
@@ -63,8 +64,9 @@ class NbvPlanner:
                 P, self.world, self.plan, self.rng, lambda n: rospy.get_param('~' + n, params.MISSING))
         except component.BuildError as e:
             fatal(str(e))
+        self.door = Door()
         self.buffer = tf2_ros.Buffer(cache_time=rospy.Duration(30.0))
-        self.listener = tf2_ros.TransformListener(self.buffer)
+        self.listener = GuardedListener(self.buffer, self.door)
         self.cond = threading.Condition()
         self.cells = {}  # stamp ns -> CellMap
         self.first_scan, self.sensor = None, None
@@ -88,6 +90,8 @@ class NbvPlanner:
                                 clocked=False, enabled=P['lockstep'])
 
     def on_scan(self, msg):
+        if not self.door.admit(msg, 'scan', 'sim', msg.header.stamp, scan_numbers(msg)):
+            return
         with self.cond:
             if self.first_scan is None:
                 self.first_scan = msg
@@ -95,6 +99,8 @@ class NbvPlanner:
         self.scan_sub.unregister()  # the fan and range do not change
 
     def on_cells(self, msg):
+        if not self.door.admit(msg, 'cell_grid', 'occupancy_grid', msg.header.stamp, grid_numbers(msg)):
+            return
         status, _, _, origin, res = conversions.region_grid_arrays(msg)
         with self.cond:
             self.cells[conversions.stamp_ns(msg.header.stamp)] = CellMap(status, origin, res)
@@ -147,6 +153,8 @@ class NbvPlanner:
         return conversions.path_points(resp.path), ''
 
     def on_grid(self, msg):
+        if not self.door.admit(msg, 'region_grid', 'occupancy_grid', msg.header.stamp, grid_numbers(msg)):
+            return  # never acknowledged: its decision would not be one of this trial
         ns = conversions.stamp_ns(msg.header.stamp)
         produced = None
         try:

@@ -13,6 +13,7 @@ from uav_explorer.msg import Coverage, RegionGrid
 from uav_explorer.ros import conversions
 from uav_explorer.ros.common import (Acknowledger, fatal, init_node, load_world_or_exit, lookup_transform,
                                      read_params, robot_frame, tf_inputs)
+from uav_explorer.ros.door import Door, GuardedListener
 
 COLORS = {'occupied': ColorRGBA(0.2, 0.4, 1.0, 0.15), 'frontier': ColorRGBA(1.0, 0.5, 0.0, 0.8),
           'inflated': ColorRGBA(0.8, 0.1, 0.1, 0.08)}
@@ -60,8 +61,9 @@ class OccupancyGridNode:
         self.sensor_frame = robot_frame(P['sensor_frame'])
         self.tf_timeout = P['tf_timeout']
         self.next_markers = 0
+        self.door = Door()
         self.buffer = tf2_ros.Buffer(cache_time=rospy.Duration(30.0))
-        self.listener = tf2_ros.TransformListener(self.buffer)
+        self.listener = GuardedListener(self.buffer, self.door)
         self.grid_pub = rospy.Publisher('region_grid', RegionGrid, queue_size=None, latch=True, tcp_nodelay=True)
         self.cell_pub = rospy.Publisher('cell_grid', RegionGrid, queue_size=None, tcp_nodelay=True)
         self.coverage_pub = rospy.Publisher('coverage', Coverage, queue_size=None, latch=True)
@@ -71,6 +73,8 @@ class OccupancyGridNode:
         self.ack = Acknowledger([self.sub] + tf_inputs(self.listener), enabled=P['lockstep'])
 
     def on_cloud(self, msg):
+        if not self.door.admit(msg, 'cloud', 'laser_to_cloud', msg.header.stamp):
+            return  # never acknowledged (see laser_to_cloud)
         ns = conversions.stamp_ns(msg.header.stamp)
         produced = None
         try:

@@ -17,6 +17,7 @@ from uav_explorer.mapping import mapviz
 from uav_explorer.ros import conversions
 from uav_explorer.ros.common import (Acknowledger, fatal, init_node, load_world_or_exit, lookup_transform,
                                      read_params, robot_frame, tf_inputs)
+from uav_explorer.ros.door import Door, GuardedListener
 from octomap_msgs.msg import Octomap
 from octomap_msgs.srv import BoundingBoxQuery, BoundingBoxQueryResponse, GetOctomap, GetOctomapResponse
 from uav_explorer.srv import SaveMap, SaveMapResponse
@@ -74,8 +75,9 @@ class OctomapServer:
         self.save_timeout = P['save_timeout']
         self.skipped_clouds = 0
         self.latch = latch = P['latch']
+        self.door = Door()
         self.buffer = tf2_ros.Buffer(cache_time=rospy.Duration(30.0))
-        self.listener = tf2_ros.TransformListener(self.buffer)
+        self.listener = GuardedListener(self.buffer, self.door)
         self.marker_pub = rospy.Publisher('occupied_cells_vis_array', MarkerArray, queue_size=None, latch=latch)
         self.centers_pub = rospy.Publisher('octomap_point_cloud_centers', PointCloud2, queue_size=None, latch=latch)
         self.map_pub = rospy.Publisher('projected_map', OccupancyGrid, queue_size=None, latch=latch)
@@ -91,6 +93,9 @@ class OctomapServer:
         self.ack = Acknowledger([self.sub] + tf_inputs(self.listener), enabled=P['lockstep'])
 
     def on_cloud(self, msg):
+        # a cloud's points are not checked: NaN is an organised cloud's "no point" (skipped, counted)
+        if not self.door.admit(msg, 'cloud_in', 'laser_to_cloud', msg.header.stamp):
+            return
         ns = conversions.stamp_ns(msg.header.stamp)
         try:
             with self.lock:

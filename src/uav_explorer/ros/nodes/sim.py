@@ -18,6 +18,7 @@ from uav_explorer.ros import conversions
 from uav_explorer.sim import lockstep, schedule
 from uav_explorer.msg import Collision, Processed
 from uav_explorer.ros.common import fatal, init_node, load_world_or_exit, read_params, robot_frame
+from uav_explorer.ros.door import Door
 from uav_explorer.components import sim as component
 from uav_explorer.components.sim import PARAMS
 
@@ -64,16 +65,23 @@ class SimNode:
         # hand-off per message on the sim's critical path.
         self.tf_pub = rospy.Publisher('/tf', TFMessage, queue_size=None, tcp_nodelay=True)
         self.tf_static = tf2_ros.StaticTransformBroadcaster()
+        self.door = Door()
         rospy.Subscriber('cmd_vel', Twist, self.on_cmd_vel, queue_size=None, tcp_nodelay=True)
         rospy.Subscriber('processed', Processed, self.on_processed, queue_size=None, tcp_nodelay=True)
 
     def on_cmd_vel(self, msg):
+        # no finite check here: the controller's own NaN command still counts as arrived (it says how
+        # many it sent) and is refused by the simulator (apply_pending)
+        if not self.door.admit(msg, 'cmd_vel', 'controller'):
+            return
         with self.cond:
             self.pending = ((msg.linear.x, msg.linear.y, msg.linear.z), msg.angular.z)
             self.commands += 1
             self.cond.notify_all()
 
     def on_processed(self, msg):
+        if not self.door.admit_ack(msg, self.sim.stamp_ns):
+            return
         ack = lockstep.Ack(conversions.stamp_ns(msg.stamp), conversions.stamp_ns(msg.produced), msg.upstream,
                            conversions.stamp_ns(msg.consumed), msg.commands, msg.clocked,
                            conversions.stamp_ns(msg.period))
