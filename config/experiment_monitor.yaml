@@ -16,3 +16,4 @@ stall_timeout: 120.0         # [s] wall; generous, a loaded machine must not fai
 service_timeout: 30.0        # [s] wall, for octomap_server/save_map to appear
 save_timeout: 180.0          # [s] wall, for its answer (octomap_server waits up to 120 s for the last clouds)
 progress_period: 30.0        # [s] sim time between progress lines (0: none)
+watch_period: 1.0            # [s] wall between checks that the trial's nodes are alive (0: none)

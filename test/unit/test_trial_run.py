@@ -71,6 +71,21 @@ def test_a_dead_node_turns_interrupted_into_a_named_failure():
     assert trial_outcome.verdict(stall, ('experiment_monitor', 0), False, 30.0) == (None, trial_outcome.EXIT_FAILED)
 
 
+def test_the_node_the_monitor_found_dead_gets_the_exit_code_roslaunch_saw():
+    s = {'status': 'failed', 'reason': 'occupancy_grid died at t=16.75 s of 570 s (its process is gone)'}
+    fixed, code = trial_outcome.verdict(s, ('occupancy_grid', -9), False, 18.0)
+    assert code == trial_outcome.EXIT_FAILED
+    assert fixed['reason'] == 'occupancy_grid died (exit -9) at t=16.75 s of 570 s (its process is gone)'
+    # under plain roslaunch nobody rewrites it: the monitor's own words name the node and the time
+    assert trial_outcome.DIED_AT.match(s['reason']).group('node', 't') == ('occupancy_grid', '16.75')
+    # the monitor's reason with roslaunch's exit code (read from its log) stays as it is
+    s2 = {'status': 'failed', 'reason': 'occupancy_grid died (exit -9) at t=16.75 s of 570 s'}
+    assert trial_outcome.verdict(s2, ('occupancy_grid', -9), False, 18.0)[0]['reason'] == s2['reason']
+    # roslaunch's first death is the cause when the monitor found another one (the one that waited on it)
+    fixed, _ = trial_outcome.verdict(s, ('laser_to_cloud', -9), False, 18.0)
+    assert fixed['reason'] == 'laser_to_cloud died (exit -9) at t=18.00 s'
+
+
 def test_one_live_trial_owns_a_folder(tmp_path):
     first = trial_command.Owner(str(tmp_path), overwrite=False)
     with pytest.raises(trial_args.Refused, match='another trial is running into this folder \\(pid %d ' % os.getpid()):
@@ -121,3 +136,13 @@ def test_master_must_be_a_uri_and_is_the_trial_commands_own_argument():
     with pytest.raises(trial_args.Refused, match='master:=localhost: expected a ROS master URI'):
         trial_args.check_args({'master': 'localhost'})
     assert trial_args.check_args({'master': 'http://127.0.0.1:11311'})['master'] == 'http://127.0.0.1:11311'
+
+
+def test_the_first_death_in_roslaunchs_log_file_is_found_with_its_exit_code():
+    from uav_explorer.core.roslaunch_log import first_death
+    log = ('[roslaunch][INFO] 2026-12-21 18:04:19,100: process[occupancy_grid-4]: started with pid [18219]\n'
+           '[roslaunch][ERROR] 2026-12-21 18:04:19,940: ' + '=' * 80 + 'REQUIRED process [occupancy_grid-4] has died!\n'
+           'process has died [pid 18219, exit code -9, cmd /x/occupancy_grid __name:=occupancy_grid].\n'
+           '[roslaunch][INFO] 2026-12-21 18:04:19,941: [nbv_planner-6] killing on exit\n')
+    assert first_death(log) == ('occupancy_grid', -9)
+    assert first_death('[roslaunch][INFO] ...: process[sim-1]: started with pid [1]\n') is None

@@ -51,6 +51,9 @@ PARAMS = Spec('experiment_monitor', [
     Param('save_timeout', float, "[s] wall time for save_map's answer (octomap_server waits up to its own "
           'save_timeout for the last clouds first)', positive),
     Param('progress_period', float, '[s] sim time between progress lines on the screen (0: none)', non_negative),
+    Param('watch_period', float, "[s] wall time between two checks that the trial's nodes are alive (asked of "
+          'the master: a dead one fails the trial, named, at the sim time it was found; 0: no checks)',
+          non_negative),
 ])
 
 

@@ -4,17 +4,7 @@ import re
 import threading
 
 
-#: roslaunch's own words (roslaunch/pmon.py, nodeprocess.py)
-REQUIRED_DIED = re.compile(r'REQUIRED process \[(?P<name>[^\]]+)\] has died!')
-
-
-DIED = re.compile(r'process has died \[pid (?P<pid>\d+), exit code (?P<code>-?\d+)')
-
-
-CLEAN = 'process has finished cleanly'
-
-
-OPTIONAL_DIED = re.compile(r'^\[(?P<name>[^\]]+)\] process has died \[pid \d+, exit code (?P<code>-?\d+)')
+from uav_explorer.core.roslaunch_log import Deaths
 
 
 PROGRESS_AT = re.compile(r'progress: t=(?P<t>[0-9.]+)/')
@@ -31,7 +21,7 @@ class Watch:
         self.stream, self.echo = stream, echo
         self.death = None           # (node name, exit code or None for exit 0)
         self.t = None               # [s] the last sim time a node logged (a progress line, any log line)
-        self._pending = None
+        self.deaths = Deaths()
         self.thread = threading.Thread(target=self.run, daemon=True)
         self.thread.start()
 
@@ -50,22 +40,5 @@ class Watch:
             m = pattern.search(line)
             if m:
                 self.t = max(self.t or 0.0, float(m.group('t')))
-        if self._pending is not None:
-            m = DIED.search(line)
-            if m or CLEAN in line:
-                if self.death is None:
-                    self.death = (self._pending, int(m.group('code')) if m else 0)
-                self._pending = None
-            return
-        m = REQUIRED_DIED.search(line)
-        if m:
-            self._pending = node_name(m.group('name'))
-            return
-        m = OPTIONAL_DIED.search(line)
-        if m and self.death is None and node_name(m.group('name')) != 'rviz':
-            self.death = (node_name(m.group('name')), int(m.group('code')))
-
-
-def node_name(process):
-    """roslaunch's process name (``occupancy_grid-5``) as the node's name."""
-    return re.sub(r'-\d+$', '', process)
+        self.deaths.feed(line)
+        self.death = self.deaths.death

@@ -4,6 +4,8 @@ import re
 
 
 INTERRUPTED_AT = re.compile(r'interrupted at t=(?P<t>[0-9.]+) s')
+#: how experiment_monitor names a node it found dead (with roslaunch's exit code when its log had it)
+DIED_AT = re.compile(r'^(?P<node>\S+) died (?:\(exit -?\d+\) )?at t=(?P<t>[0-9.]+) s')
 
 
 EXIT_OK, EXIT_FAILED, EXIT_REFUSED, EXIT_STOPPED = 0, 1, 2, 130
@@ -24,12 +26,15 @@ def verdict(summary, death, stopped, t, rc=None):
     if death is not None and death[0] != 'experiment_monitor':
         if summary is not None and summary.get('status') == 'ok':
             return None, EXIT_OK  # died after the trial was complete (while it shut down)
-        m = INTERRUPTED_AT.search(str((summary or {}).get('reason', '')))
+        said = str((summary or {}).get('reason', ''))
+        m = INTERRUPTED_AT.search(said) or DIED_AT.match(said)
+        if m and m.groupdict().get('node') not in (None, death[0]):
+            m = None  # the monitor found another node dead: roslaunch's first death is the cause
         when = float(m.group('t')) if m else t
         reason = '%s died (exit %d) at %s' % (death[0], death[1],
                                               't=%.2f s' % when if when is not None else 'an unknown time')
         if m:
-            reason += str(summary['reason'])[m.end():]
+            reason += said[m.end():]
         out = dict(summary or {})
         out.update(status='failed', reason=reason)
         return out, EXIT_FAILED

@@ -118,7 +118,7 @@ class ViewGain:
     needs_cells = True
     PARAMS = [
         Param('heights', list, '[m] candidate heights above the floor (a 2-D scan plane sees a band: height '
-              'is a decision; unset: every metre from 1 m to 1 m under the top)', _heights, optional=True),
+              'is a decision; unset: 0.5 m, then every metre from 1 m to 1 m under the top)', _heights, optional=True),
         Param('yaws', int, 'headings per candidate position, evenly spaced', at_least(1)),
         Param('candidates', int, 'candidate positions drawn per decision', at_least(1)),
         Param('max_cost', float, '[m] farthest path cost of a candidate', positive),

@@ -4,7 +4,11 @@ An adapter of uav_explorer.components.experiment_monitor.Recorder: the trial's t
 request to octomap_server at the end, the trial directory out."""
 import json
 import os
+import socket
+import sys
+import threading
 import time
+import xmlrpc.client
 
 import rospy
 from nav_msgs.msg import Odometry
@@ -66,6 +70,7 @@ class ExperimentMonitor:
         self.service_timeout = P['service_timeout']
         self.save_timeout = P['save_timeout']
         self.door = Door()
+        self.ending = threading.RLock()  # finish, a failure found by watch(), a shutdown: one at a time
         try:
             self.recorder = Recorder(P, self.world, out, info, say=rospy.loginfo, extra=self.inputs_dropped)
         except (trial_dir.TrialExists, OSError) as e:
@@ -81,6 +86,44 @@ class ExperimentMonitor:
         # connected (no early row is lost); unclocked, it never holds the sim back after that.
         Acknowledger(subs, clocked=False)
         rospy.on_shutdown(self.on_shutdown)
+        self.seen = set()  # the watched nodes seen alive
+        if P['watch_period'] > 0:
+            threading.Thread(target=self.watch, args=(P['watch_period'],), daemon=True).start()
+
+    def watched(self):
+        """The trial's nodes whose death fails it: the sim, the nodes it waits for, astar_planner."""
+        names = rospy.get_param('sim/wait_for', [])
+        if isinstance(names, str):
+            import yaml
+            names = yaml.safe_load(names) or []
+        return sorted(({'sim', 'astar_planner'} | {str(n) for n in names}) - {self.door.node})
+
+    def watch(self, period):
+        """Asks the master every `period` s of wall time whether each node of the trial still lives: one
+        that was seen alive and is killed (still on the master, its process gone) fails the trial, named,
+        at the sim time of the trial's last progress — however the trial was started (under plain
+        roslaunch nobody else says which node it was). One that left the master is being stopped by
+        roslaunch (a shutdown: see on_shutdown). A node that does not answer in time (stopped, or busy)
+        is not dead: lock-step waits for it, and ~stall_timeout names one that never comes back."""
+        import rosgraph
+        master = rosgraph.Master(rospy.get_name())
+        ns = rospy.get_namespace()
+        seen = self.seen
+        while not rospy.is_shutdown() and not self.recorder.finished:
+            for name in self.watched():
+                state = node_state(master, ns + name, timeout=max(period, 1.0))
+                if state == ALIVE:
+                    seen.add(name)
+                elif state == KILLED and name in seen:  # LEFT: roslaunch stopping it (a shutdown)
+                    time.sleep(1.0)  # a trial being shut down (roslaunch stops its nodes one by one)
+                    if rospy.is_shutdown() or self.recorder.finished:  # says so in on_shutdown
+                        return
+                    if node_state(master, ns + name, timeout=max(period, 1.0)) != KILLED:
+                        continue
+                    self.fail('%s died at t=%.2f s of %.0f s (its process is gone)'
+                              % (name, self.recorder.last_progress[0] * 1e-9, self.duration))
+                    return
+            time.sleep(period)
 
     def inputs_dropped(self):
         """The summary's ``inputs_dropped`` ({node: {reason: n}}), only when some node dropped a message."""
@@ -136,8 +179,9 @@ class ExperimentMonitor:
                 self.finish()
                 return
             if time.monotonic() - when > self.stall_timeout:
-                self.fail('no progress of sim time for %.0f s (stuck at t=%.2f s)'
-                          % (self.stall_timeout, stamp * 1e-9))
+                waiting = rospy.get_param('sim/waiting', '')
+                self.fail('no progress of sim time for %.0f s (stuck at t=%.2f s)%s'
+                          % (self.stall_timeout, stamp * 1e-9, ': the sim waits for ' + waiting if waiting else ''))
                 return
             time.sleep(0.1)
 
@@ -159,6 +203,11 @@ class ExperimentMonitor:
         return self.recorder.path_length
 
     def finish(self):
+        with self.ending:
+            if not self.recorder.finished:
+                self._finish()
+
+    def _finish(self):
         wall = self.recorder.wall()
         path = os.path.join(self.out, 'map.bt')
         try:
@@ -175,8 +224,11 @@ class ExperimentMonitor:
         rospy.signal_shutdown('trial complete')
 
     def fail(self, reason):
-        rospy.logerr('experiment_monitor: trial failed: %s', reason)
-        self.said(*self.recorder.fail(reason))
+        with self.ending:
+            if self.recorder.finished:
+                return
+            rospy.logerr('experiment_monitor: trial failed: %s', reason)
+            self.said(*self.recorder.fail(reason))
         rospy.signal_shutdown('trial failed')
 
     def said(self, status, reason):
@@ -188,7 +240,70 @@ class ExperimentMonitor:
     def on_shutdown(self):
         if not self.recorder.finished:
             t = self.recorder.last_progress[0] * 1e-9
-            self.fail('interrupted at t=%.2f s of %.0f s' % (t, self.duration))
+            # roslaunch ends a trial whose `required` node died by stopping every other node (the
+            # nodes it stops may look dead to the master for a moment, so only its own log can say)
+            death = roslaunch_death()
+            if death is not None and death[0] != self.door.node:
+                self.fail('%s died (exit %d) at t=%.2f s of %.0f s' % (death[0], death[1], t, self.duration))
+            else:
+                self.fail('interrupted at t=%.2f s of %.0f s' % (t, self.duration))
+
+
+def roslaunch_death():
+    """(node, exit code) of the first node that died, as the roslaunch that started this node wrote it
+    in its log file (beside this node's own log, named after roslaunch's pid), or None: roslaunch ends
+    a trial whose `required` node died by stopping every other node, and says which one only there."""
+    import glob
+    from uav_explorer.core.roslaunch_log import first_death
+    log = next((a.split(':=', 1)[1] for a in sys.argv if a.startswith('__log:=')), None)
+    if not log:
+        return None
+    for path in glob.glob(os.path.join(os.path.dirname(log), 'roslaunch-*-%d.log' % os.getppid())):
+        try:
+            with open(path, errors='replace') as f:
+                death = first_death(f.read())
+        except OSError:
+            continue
+        if death is not None:
+            return death
+    return None
+
+
+class _Timeout(xmlrpc.client.Transport):
+    """An XML-RPC transport that gives up after `timeout` seconds (a stopped process accepts the
+    connection and never answers)."""
+
+    def __init__(self, timeout):
+        super().__init__()
+        self.timeout = timeout
+
+    def make_connection(self, host):
+        conn = super().make_connection(host)
+        conn.timeout = self.timeout
+        return conn
+
+
+#: what node_state finds: it answers; it is still on the master but its process is gone (killed, crashed:
+#: a node that ends cleanly unregisters); it has left the master; (None: no answer in time)
+ALIVE, KILLED, LEFT = 'alive', 'killed', 'left'
+
+
+def node_state(master, name, timeout):
+    """ALIVE, KILLED, LEFT, or None: no answer in time (a stopped or busy process), or no master."""
+    import rosgraph
+    try:
+        uri = master.lookupNode(name)
+    except rosgraph.MasterError:
+        return LEFT
+    except (socket.error, OSError):
+        return None
+    try:
+        xmlrpc.client.ServerProxy(uri, transport=_Timeout(timeout)).getPid(rospy.get_name())
+        return ALIVE
+    except ConnectionRefusedError:
+        return KILLED
+    except (socket.timeout, OSError, xmlrpc.client.Error):
+        return None
 
 
 def main():

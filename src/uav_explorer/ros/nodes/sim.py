@@ -135,16 +135,22 @@ class SimNode:
 
     def wait_sync(self, ns):
         warned = time.monotonic()
+        said = False
         with self.cond:
             while not rospy.is_shutdown():
                 blocking = self.barrier.blocking(ns, self.commands)
                 if not blocking:
-                    return
+                    break
                 self.cond.wait(0.5)
                 if time.monotonic() - warned > 10.0:
                     warned = time.monotonic()
-                    rospy.logwarn('sim: t=%.3f s still waiting: %s', ns * 1e-9,
-                                  '; '.join('%s %s' % b for b in blocking))
+                    text = '; '.join('%s %s' % b for b in blocking)
+                    rospy.logwarn('sim: t=%.3f s still waiting: %s', ns * 1e-9, text)
+                    # for experiment_monitor's reason, should the trial stall for good
+                    rospy.set_param('~waiting', '%s (at t=%.3f s)' % (text, ns * 1e-9))
+                    said = True
+        if said and not rospy.is_shutdown():
+            rospy.delete_param('~waiting')
 
     def run(self):
         self.step_until_done()
