@@ -582,3 +582,23 @@ def test_a_pre_registered_family_is_judged_after_holm_and_says_so():
     assert by['a beats c']['p_holm'] == pytest.approx(min(1.0, by['a beats c']['p'] * 1)) or \
         by['a beats c']['p_holm'] >= by['a beats c']['p']
     assert 'Holm-adjusted p' in by['a beats c']['why'] and 'Holm' not in raw['why']
+
+
+def test_the_recall_figure_has_every_strategy_with_the_column_and_leaves_older_records_out(tmp_path):
+    sweep(tmp_path, {('office', 'frontier'): [0.6, 0.7], ('office', 'view_gain'): [0.8, 0.9]})
+    for strategy, slope in (('frontier', 0.04), ('view_gain', 0.09)):
+        for seed in (0, 1):
+            csv = tmp_path / 'office' / strategy / str(seed) / 'coverage.csv'
+            lines = csv.read_text().splitlines()
+            rows = [lines[0] + ',target_recall_5cm'] + ['%s,%s' % (r, '' if i == 0 else '%g' % min(1.0, slope * i * 0.25))
+                                                        for i, r in enumerate(lines[1:])]
+            csv.write_text('\n'.join(rows) + '\n')
+    add_trial(tmp_path, 'office', 'frontier', 2, mesh_coverage=0.65)  # kept before the column: left out
+    curves_of = {s: report_cli.recall_curves(report_trials.load_trials(str(tmp_path)), 'office', s)
+                 for s in ('frontier', 'view_gain')}
+    assert [len(curves_of[s]) for s in ('frontier', 'view_gain')] == [2, 2]
+    t, c = curves_of['view_gain'][0]
+    assert c['target_recall_5cm'][0] == 0.0 and c['target_recall_5cm'][-1] == pytest.approx(87.75)  # percent
+    paths = report_cli.write_report(str(tmp_path))
+    assert str(tmp_path / 'recall_office.png') in paths
+    assert (tmp_path / 'recall_office.png').read_bytes()[:8] == b'\x89PNG\r\n\x1a\n'

@@ -6,6 +6,7 @@
     DIR/table.csv                    world,strategy,metric,n,mean,ci95,paper - one row per cell and metric
     DIR/curves_<world>.png           mesh coverage vs sim time (the paper's Fig. 6), mean and 95 % CI band
     DIR/completeness_<world>.png     target and surface completeness vs sim time, the same way
+    DIR/recall_<world>.png           target recall at 5 cm vs sim time, every strategy, the same way
                                      (both drawn by :mod:`uav_explorer.study.report.curves`)
 
 Conventions: fractions in percent, differences in percentage points (pp); 95 % intervals (Student t
@@ -20,7 +21,7 @@ from uav_explorer.evaluation.trial_dir import no_trials
 from uav_explorer.study.report import curves
 from uav_explorer.study.report.claims import claims
 from uav_explorer.study.report.markdown import markdown, over_time_markdown, time_to_markdown
-from uav_explorer.study.report.tables import OVER_TIME_METRICS, cell_curves, csv_text, table
+from uav_explorer.study.report.tables import OVER_TIME_METRICS, cell_curves, csv_text, ok_trials, table
 from uav_explorer.study.report.trials import PAPER_FILE, layout, load_paper, load_sweeps
 
 
@@ -63,7 +64,21 @@ def write_report(out_dir, paper_path=None, claim_paths=(), others=(), worlds=Non
     own = {t['world'] for t in trials if t['sweep'] == out_dir}
     for world in (w for w in worlds if w in own):  # another sweep's worlds have their figures there
         paths += curves.plot_world({s: cell_curves(trials, world, s) for s in strategies}, world, out_dir, strategies)
+        paths += curves.plot_recall({s: recall_curves(trials, world, s) for s in strategies}, world, out_dir,
+                                    strategies)
     return paths
+
+
+def recall_curves(trials, world, strategy):
+    """The target-recall curves of a cell's ok trials that have the column (records kept before it
+    existed do not)."""
+    out = []
+    for t in ok_trials(trials, world, strategy):
+        if curves.RECALL in curves.columns(t['dir']):
+            c = curves.load_curve(t['dir'], (curves.RECALL,))
+            if c is not None:
+                out.append(c)
+    return out
 
 
 def parser():

@@ -107,6 +107,53 @@ def plot_world(curves, world, out_dir, strategies):
     return paths
 
 
+#: the recall curve's metric (the Tanks-and-Temples recall of the targets at 5 cm, every few seconds)
+RECALL = 'target_recall_5cm'
+
+
+def plot_recall(curves, world, out_dir, strategies, metric=RECALL):
+    """Writes recall_<world>.png: each strategy's target recall at 5 cm vs sim time, mean and 95 % CI
+    band over its seeds, with the 90 % line of the time-to-90 % table. Curves from :func:`load_curve`
+    with ``metrics=(metric,)`` (trials recorded before the column existed have none and are left out).
+
+    Returns:
+        list of str: the path written, or empty when no trial of the world has the column.
+    """
+    curves = {s: c for s, c in curves.items() if c}
+    if not curves:
+        return []
+    end = min(t[-1] for cs in curves.values() for t, _ in cs)
+    grid = np.arange(0.0, end + 1e-9, CURVE_STEP)
+    fig, ax = plt.subplots(figsize=(7.5, 4.8))
+    try:
+        for s in strategies:
+            cs = curves.get(s)
+            if not cs:
+                continue
+            colour = 'C%d' % (strategies.index(s) % 10)
+            mean, half = band(cs, grid, metric)
+            ax.plot(grid, mean, color=colour, label='%s (n=%d)' % (s, len(cs)))
+            if half is not None:
+                ax.fill_between(grid, np.clip(mean - half, 0, 100), np.clip(mean + half, 0, 100), color=colour,
+                                alpha=0.18, linewidth=0)
+        ax.axhline(90.0, color='0.4', linestyle=':', linewidth=1)
+        ax.set_xlabel('sim time [s]')
+        ax.set_ylabel('target recall at 5 cm [%]')
+        ax.set_xlim(0.0, max(grid[-1], CURVE_STEP))
+        ax.set_ylim(0.0, 100.0)
+        ax.grid(alpha=0.3)
+        ax.legend(loc='lower right', fontsize='small')
+        ax.set_title('%s: target recall vs sim time, mean and 95 %% CI over seeds' % world)
+        fig.tight_layout()
+        buf = io.BytesIO()
+        fig.savefig(buf, format='png', dpi=110)
+    finally:
+        plt.close(fig)
+    path = os.path.join(out_dir, 'recall_%s.png' % world)
+    write_atomic(path, buf.getvalue())
+    return [path]
+
+
 def at_times(curves, metric, times):
     """Mean and 95 % CI half-width of metric at the given sim times and at the shortest curve's end.
 
