@@ -146,3 +146,16 @@ def test_the_first_death_in_roslaunchs_log_file_is_found_with_its_exit_code():
            '[roslaunch][INFO] 2026-12-21 18:04:19,941: [nbv_planner-6] killing on exit\n')
     assert first_death(log) == ('occupancy_grid', -9)
     assert first_death('[roslaunch][INFO] ...: process[sim-1]: started with pid [1]\n') is None
+
+
+def test_a_bad_nbv_params_file_is_refused_naming_the_file_and_the_line_or_the_key(tmp_path):
+    bad_yaml = tmp_path / 'broken.yaml'
+    bad_yaml.write_text('view_gain:\n  heights: [0.5, 1.5\n  yaws: 8\n')
+    with pytest.raises(trial_args.Refused) as e:
+        trial_args.check_args(trial_args.parse_args(['strategy:=view_gain', 'nbv_params:=%s' % bad_yaml]))
+    assert str(bad_yaml) in str(e.value) and 'line' in str(e.value)
+    typo = tmp_path / 'typo.yaml'
+    typo.write_text('view_gain:\n  lamda: 0.5\n')
+    with pytest.raises(trial_args.Refused) as e:
+        trial_args.check_args(trial_args.parse_args(['strategy:=view_gain', 'nbv_params:=%s' % typo]))
+    assert str(typo) in str(e.value) and 'lamda' in str(e.value)
