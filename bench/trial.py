@@ -85,11 +85,13 @@ def pair(duration, world, strategy, seed):
 
 def line(label, r, duration):
     s = r['summary']
+    rtf = s.get('rtf')
     return ('%s: %g s trial: %.1f CPU-s (user %.1f + sys %.1f), real-time factor %.2fx, %.0f s wall with '
-            'start-up and shut-down, peak resident memory %.0f MiB; status %s, mesh_coverage %s, '
-            'target_completeness %s' % (label, duration, r['total_cpu'], r['user'], r['sys'], s.get('rtf', float('nan')),
-                                        r['wall'], r['peak_rss'] / 2 ** 20, s.get('status'), s.get('mesh_coverage'),
-                                        s.get('target_completeness')))
+            'start-up and shut-down, peak resident memory %.0f MiB; status %s%s, mesh_coverage %s, '
+            'target_completeness %s' % (label, duration, r['total_cpu'], r['user'], r['sys'],
+                                        float('nan') if rtf is None else rtf, r['wall'], r['peak_rss'] / 2 ** 20,
+                                        s.get('status'), '' if s.get('status') == 'ok' else ' (%s)' % s.get('reason'),
+                                        s.get('mesh_coverage'), s.get('target_completeness')))
 
 
 def main(argv=None):

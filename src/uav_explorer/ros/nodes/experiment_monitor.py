@@ -176,7 +176,12 @@ class ExperimentMonitor:
             with self.recorder.lock:
                 stamp, when = self.recorder.last_progress
             if done:
-                self.finish()
+                try:
+                    self.finish()
+                except Exception as e:  # a bug or a broken install: named, not "interrupted" at exit
+                    import traceback
+                    rospy.logerr(traceback.format_exc())
+                    self.fail('experiment_monitor could not finish the trial: %s: %s' % (type(e).__name__, e))
                 return
             if time.monotonic() - when > self.stall_timeout:
                 waiting = rospy.get_param('sim/waiting', '')
