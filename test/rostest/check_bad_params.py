@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """rostest checker: every node, started with one bad parameter, exits non-zero at start with one
 fatal line naming the parameter and the reason — no traceback, nothing half made."""
+import itertools
 import os
 import shutil
 import subprocess
@@ -23,8 +24,14 @@ CASES = {
 }
 
 
+_STARTED = itertools.count()
+
+
 def start(node, *args, timeout=60):
-    return subprocess.run(['rosrun', 'uav_explorer', node, '__name:=bad_' + node] + list(args),
+    # `rosrun node _p:=v` leaves ~p on this test's master after the node exits, so each start gets a
+    # name of its own: a parameter left by one case must not be what the next case's node refuses.
+    name = 'bad_%s_%d' % (node, next(_STARTED))
+    return subprocess.run(['rosrun', 'uav_explorer', node, '__name:=' + name] + list(args),
                           capture_output=True, text=True, timeout=timeout, stdin=subprocess.DEVNULL)
 
 

@@ -23,8 +23,10 @@ class SweepCheck(unittest.TestCase):
     def test_sweep_runs_resumes_and_reports(self):
         duration = float(rospy.get_param('~duration', 12))
         out = os.path.join(tempfile.mkdtemp(prefix='uav_explorer_sweep_'), 'study')
+        # --engine ros: the graph, each trial on a master of its own (the in-process engine, the
+        # default, is checked trial for trial against the graph by the engine's own test)
         args = ['--worlds', 'single_target', '--strategies', 'random_walk', 'frontier', '--seeds', '2',
-                '--duration', '%g' % duration, '--jobs', '2', '--out', out]
+                '--duration', '%g' % duration, '--jobs', '2', '--engine', 'ros', '--out', out]
         first = sweep(*args)
         rospy.loginfo('check_sweep: first run:\n%s', first.stdout[-2000:])
         self.assertEqual(first.returncode, 0, first.stdout[-3000:] + first.stderr[-2000:])
