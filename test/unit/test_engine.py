@@ -140,3 +140,33 @@ def test_a_ctrl_c_while_the_engine_is_being_built_stops_the_trial_with_exit_130(
     assert 'Traceback' not in err
     s = json.load(open(tmp_path / 'stop' / 'summary.json'))
     assert s['status'] == 'failed' and s['reason'].startswith('interrupted at t=')
+
+
+def _alive(pid):
+    try:
+        with open('/proc/%d/stat' % pid) as f:
+            return f.read().rsplit(')', 1)[1].split()[0] != 'Z'
+    except OSError:
+        return False
+
+
+@pytest.mark.parametrize('after', [0.0, 0.5, 1.5, 4.0])
+def test_a_trial_whose_sweep_worker_dies_removes_its_private_folder_whenever_it_dies(tmp_path, after):
+    # what a sweep task does: the trial command in a private folder, told to die with the worker and to
+    # remove the folder then. The worker dies `after` s in: while the trial command imports, checks its
+    # arguments, builds the engine or runs the trial; in each case nothing of it may be left behind.
+    work = tmp_path / 'uav_explorer_trial_x'
+    work.mkdir()
+    worker = subprocess.run(
+        [sys.executable, '-c', 'import subprocess, sys, time, os\n'
+         'p = subprocess.Popen([sys.executable, "-m", "uav_explorer.trial.command", "--die-with-parent", '
+         '"--parent-pid", str(os.getpid()), "--orphan-cleanup", sys.argv[1], "engine:=inproc", "duration:=300", "out:=" + sys.argv[1] + "/trial"], '
+         'stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)\n'
+         'print(p.pid, flush=True); time.sleep(float(sys.argv[2])); os._exit(0)\n', str(work), str(after)],
+        capture_output=True, text=True, timeout=60)
+    pid = int(worker.stdout.split()[0])
+    deadline = time.monotonic() + 60
+    while (_alive(pid) or work.exists()) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert not _alive(pid), 'the trial command lives on after its worker died'
+    assert not work.exists(), 'the private folder is left: %s' % sorted(os.listdir(work))

@@ -260,17 +260,38 @@ def main(argv=None):
     ap.add_argument('--orphan-cleanup', metavar='DIR',
                     help='with --die-with-parent: remove DIR at the end if the parent has died (nobody '
                     'is left to collect the trial; a sweep worker passes its private folder)')
+    ap.add_argument('--parent-pid', type=int, metavar='PID',
+                    help='with --die-with-parent: the pid of the process that started this one, so that a '
+                    'parent that died while this one was still starting is seen too (default: the parent now)')
     ap.add_argument('args', nargs='*', metavar='name:=value', help='experiment.launch arguments')
     a = ap.parse_args(argv)
-    parent = os.getppid()
-    if a.die_with_parent:
+    parent = a.parent_pid or os.getppid()
+    if not a.die_with_parent:
+        return run(a.args, port=a.port)
+    # The parent's death sends SIGTERM. Until run() puts its own handlers in place (the argument
+    # checks import the world, the strategies and their parameter specs: seconds on a loaded machine)
+    # Python's default would end this process on the spot, leaving the orphan folder behind.
+    old = {s: signal.signal(s, _stop_before_the_trial) for s in (signal.SIGTERM, signal.SIGHUP)}
+    try:
         die_with_parent(signal.SIGTERM)
         if os.getppid() != parent:  # it died before the request took hold
             return EXIT_STOPPED
-    code = run(a.args, port=a.port)
-    if a.die_with_parent and a.orphan_cleanup and os.getppid() != parent:
-        shutil.rmtree(a.orphan_cleanup, ignore_errors=True)
-    return code
+        return run(a.args, port=a.port)
+    except _StoppedEarly:
+        return EXIT_STOPPED
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
+        if a.orphan_cleanup and os.getppid() != parent:
+            shutil.rmtree(a.orphan_cleanup, ignore_errors=True)
+
+
+class _StoppedEarly(BaseException):
+    """SIGTERM or SIGHUP before the trial's own handlers were in place."""
+
+
+def _stop_before_the_trial(signum, frame):
+    raise _StoppedEarly()
 
 
 if __name__ == '__main__':

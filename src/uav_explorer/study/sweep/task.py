@@ -155,7 +155,7 @@ def run_trial(spec, version, abort=None, timeout=None, topic=None, work_root=Non
         env = dict(trial_environ(os.environ), ROS_HOME=logs, ROS_LOG_DIR=os.path.join(logs, 'log'))
         env[trial_processes.MARK] = mark
         cmd = [sys.executable, '-m', 'uav_explorer.trial.command', '--port', '0', '--die-with-parent',
-               '--orphan-cleanup', work] \
+               '--parent-pid', str(os.getpid()), '--orphan-cleanup', work] \
             + launch_args(spec, out, nbv_file)
         with open(os.path.join(logs, 'trial.log'), 'wb') as log:
             proc = subprocess.Popen(cmd, cwd=work, env=env, stdout=log, stderr=subprocess.STDOUT,
