@@ -56,11 +56,13 @@ def sha256(path):
     return h.hexdigest()
 
 
-def run_sweep(out, worlds, strategies, seeds, duration, jobs):
+def run_sweep(out, worlds, strategies, seeds, duration, jobs, engine='inproc'):
     cmd = [sys.executable, '-m', 'uav_explorer.study.sweep', '--worlds'] + worlds + ['--strategies'] + strategies + [
-        '--seeds', str(seeds), '--duration', '%g' % duration, '--jobs', str(jobs), '--out', out, '--no-report']
-    print('running: sweep of %d trials of %g s (%d at a time) into %s' % (len(worlds) * len(strategies) * seeds,
-                                                                        duration, jobs, out), flush=True)
+        '--seeds', str(seeds), '--duration', '%g' % duration, '--jobs', str(jobs), '--out', out, '--no-report',
+        '--engine', engine]
+    print('running: sweep of %d trials of %g s (%d at a time, %s) into %s'
+          % (len(worlds) * len(strategies) * seeds, duration, jobs,
+             'the ROS graph' if engine == 'ros' else 'the in-process engine', out), flush=True)
     subprocess.run(cmd, stdout=subprocess.DEVNULL, check=False)
 
 
@@ -80,7 +82,7 @@ def against_records(a, out):
     if a.existing:
         out = a.existing
     else:
-        run_sweep(out, worlds, strategies, a.seeds, duration, a.jobs)
+        run_sweep(out, worlds, strategies, a.seeds, duration, a.jobs, a.engine)
     same = total = 0
     added = set()
     for seed in range(a.seeds):
@@ -132,7 +134,7 @@ def fingerprint(folder, columns):
 def against_fingerprints(a, out):
     worlds = ['single_target', 'multiple_targets']
     strategies = ['predefined', 'random_walk', 'frontier', 'frontier_random']
-    run_sweep(out, worlds, strategies, 1, a.short, a.jobs)
+    run_sweep(out, worlds, strategies, 1, a.short, a.jobs, a.engine)
     ref = None
     if not a.write:
         with open(FINGERPRINTS) as f:
@@ -176,6 +178,8 @@ def main(argv=None):
     ap.add_argument('--records', default=os.path.join(os.path.dirname(HERE), 'docs', 'reproduction'))
     ap.add_argument('--seeds', type=int, default=1, help='N: seeds 0 .. N-1 of every world x strategy')
     ap.add_argument('--jobs', type=int, default=2)
+    ap.add_argument('--engine', choices=('inproc', 'ros'), default='inproc',
+                    help='which runs the trials: the in-process engine (the sweep\'s default) or the ROS graph')
     ap.add_argument('--short', type=float, default=None, help='[s]: compare short trials with fingerprints.json')
     ap.add_argument('--write', action='store_true', help='with --short: record the fingerprints instead')
     ap.add_argument('--out', default=None, help='keep the trials here (default: a temporary folder)')
