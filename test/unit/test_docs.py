@@ -372,7 +372,10 @@ def test_the_repository_paths_a_page_names_exist(path):
 
 
 def record_folders():
-    return sorted(os.path.basename(os.path.dirname(p)) for p in glob.glob(os.path.join(ROOT, 'docs', '*', 'sweep.json')))
+    # a study's folder has its sweep's sweep.json, or at least its page (a sweep whose machine was lost
+    # before it wrote sweep.json still leaves records)
+    return sorted({os.path.basename(os.path.dirname(p)) for f in ('sweep.json', 'STUDY.md')
+                   for p in glob.glob(os.path.join(ROOT, 'docs', '*', f))})
 
 
 def test_every_record_folder_has_a_study_page_that_the_index_lists():
