@@ -31,8 +31,7 @@ frontier_random:
   mode: gaussian             # gaussian (the paper's text) or seed_code
   p_random: 0.3              # seed_code mode: probability of a random-walk step
 view_gain:                   # the information-gain view planner (uav_explorer.view_gain); fallback: frontier fits
-  # heights: unset            # [m] above the floor; unset: 0.5 m (a target's base on the floor), then every
-  #                          # metre from 1 m to 1 m under the top (the height-band study: docs/studies.md)
+  # heights: unset            # [m] above the floor; unset: every metre from 1 m to 1 m under the top
                              # (office 1, 2; pillar_hall 1-3; warehouse and the paper rooms 1-4). A 2-D
                              # scan plane sees a band, so height is a decision: a 1.54 m duck on the
                              # floor needs the 1 m plane, the warehouse's duck on a 3 m shelf the 3-4 m

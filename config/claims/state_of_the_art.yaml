@@ -1,6 +1,6 @@
 # The state-of-the-art study's claims, pre-registered: written and committed BEFORE any trial of nbvp or
 # fuel ran, and before any strategy flew the held-out worlds. Every registered strategy (the paper's
-# four, view_gain with its 0.5 m plane, nbvp, fuel) x the five worlds x seeds 0-9 x 570 s, plus the two
+# four, view_gain with its default planes, nbvp, fuel) x the five worlds x seeds 0-9 x 570 s, plus the two
 # held-out worlds (config/worlds/held_out/), whose claims are the test of whether a planner's lead
 # generalises to worlds nobody tuned on:
 #
@@ -9,7 +9,7 @@
 #   python -m uav_explorer.study.report results/sota --claims config/claims/state_of_the_art.yaml [--with ...]
 #
 # Trials kept for strategies whose code did not change (the paper's four in the paper rooms and, seeds
-# 0-4, in the new worlds; view_gain with the 0.5 m plane where its variant studies ran it) are reused,
+# 0-4, in the new worlds; view_gain's of the paper rooms and the new-world study) are reused,
 # not run again: the regression oracle shows they would be byte-identical.
 #
 # Each claim is one-sided, judged at alpha 0.05 after a Holm-Bonferroni correction over every claim of

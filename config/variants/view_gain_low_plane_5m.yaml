@@ -7,7 +7,8 @@
 # single_target/view_gain/0 has 57 % of the samples under 0.2 m seen and every band from 0.4 m up
 # 100 %, and four of ten seeds stall below 90 % target completeness (docs/paper_rooms_view_gain/STUDY.md).
 # A 0.5 m plane is the test of that explanation: the same planes and one below them.
-# Made the default afterwards (ViewGain.LOW_PLANE), pre-registered with config/claims/height_band.yaml:
-# a trial of this file is a trial of today's default (but for its summary's nbv_params).
+# It was the default while its pre-registered confirmatory test ran (config/claims/height_band.yaml);
+# the office claim did not hold on fresh seeds, so by the test's rule it is a variant again
+# (docs/height_band_confirmatory/STUDY.md). Not the default.
 view_gain:
   heights: [0.5, 1.0, 2.0, 3.0, 4.0]   # [m] above the floor

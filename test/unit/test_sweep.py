@@ -418,8 +418,7 @@ def test_a_full_disk_stops_the_sweep_cleanly(fake, tmp_path):
 def test_a_low_plane_variant_is_the_default_planes_and_one_at_half_a_metre(high):
     """config/variants/view_gain_low_plane_<H>m.yaml, the studies of view_gain's height band, is a valid
     --nbv-params in every world H m high and changes only what it says: a 0.5 m plane below the
-    planes of the default of its day, which is today's default (so its trials are trials of the
-    default)."""
+    default ones."""
     from uav_explorer.core import resources
     from uav_explorer.planning.strategies.view_gain import ViewGain
     from uav_explorer.core.world import world_names
@@ -431,7 +430,7 @@ def test_a_low_plane_variant_is_the_default_planes_and_one_at_half_a_metre(high)
     assert set(tree) == {'view_gain'} and set(tree['view_gain']) == {'heights'}
     for w in worlds:
         default = ViewGain.world_heights(float(w.bounds_min[2]), float(w.bounds_max[2]))
-        assert default[0] == 0.5 and tree['view_gain']['heights'] == default, w.name
+        assert tree['view_gain']['heights'] == [0.5] + default, w.name
 
 
 def test_trials_run_in_process_unless_they_record_a_bag():

@@ -157,12 +157,12 @@ def test_bad_parameters_are_refused_naming_the_key(single):
     assert from_config('view_gain', rng, single, heights=[1.0, 2.5]).heights == [1.0, 2.5]
 
 
-def test_unset_heights_are_half_a_metre_and_every_metre_under_the_top(single):
-    # the default: 0.5 m for a target's base on the floor, then from 1 m to 1 m under the top, so a duck
-    # on the warehouse's 3 m shelf has its layers
-    assert from_config('view_gain', np.random.default_rng(0), single).heights == [0.5, 1.0, 2.0, 3.0, 4.0]
-    for (floor, top), heights in (((0, 3), [0.5, 1.0, 2.0]), ((0, 4), [0.5, 1.0, 2.0, 3.0]),
-                                  ((1, 6), [0.5, 1.0, 2.0, 3.0, 4.0]), ((0, 1.5), [0.5, 1.0])):
+def test_unset_heights_are_every_metre_under_the_top(single):
+    # the default: from 1 m to 1 m under the top, so a duck on the warehouse's 3 m shelf has its layers
+    # (the 0.5 m plane is a variant again: its confirmatory test did not hold in the office)
+    assert from_config('view_gain', np.random.default_rng(0), single).heights == [1.0, 2.0, 3.0, 4.0]
+    for (floor, top), heights in (((0, 3), [1.0, 2.0]), ((0, 4), [1.0, 2.0, 3.0]), ((1, 6), [1.0, 2.0, 3.0, 4.0]),
+                                  ((0, 1.5), [1.0])):
         assert ViewGain.world_heights(floor, top) == heights
 
 

@@ -118,7 +118,7 @@ class ViewGain:
     needs_cells = True
     PARAMS = [
         Param('heights', list, '[m] candidate heights above the floor (a 2-D scan plane sees a band: height '
-              'is a decision; unset: 0.5 m, then every metre from 1 m to 1 m under the top)', _heights, optional=True),
+              'is a decision; unset: every metre from 1 m to 1 m under the top)', _heights, optional=True),
         Param('yaws', int, 'headings per candidate position, evenly spaced', at_least(1)),
         Param('candidates', int, 'candidate positions drawn per decision', at_least(1)),
         Param('max_cost', float, '[m] farthest path cost of a candidate', positive),
@@ -132,17 +132,14 @@ class ViewGain:
         Param('fallback', str, "the strategy when view_gain has no goal; overrides ~fallback ('': hover)"),
     ]
 
-    #: [m] the lowest default plane: a 2-D scan at 1 m or above never sees the base of a target on the
-    #: floor (the height-band study, docs/studies.md)
-    LOW_PLANE = 0.5
-
     @staticmethod
     def world_heights(floor, top):
-        """[m] the default candidate heights above the floor: 0.5 m, then every metre from 1 m to 1 m under
-        the top (a 3 m office: 0.5, 1, 2; a 5 m warehouse, whose top shelf holds a duck at 3 m: 0.5, 1, 2,
-        3, 4). The 0.5 m plane is the height-band study's default, pre-registered before its confirmatory
-        trials (config/claims/height_band.yaml)."""
-        return [ViewGain.LOW_PLANE] + [float(h) for h in np.arange(1.0, max(top - floor - 1.0, 1.0) + 1e-9, 1.0)]
+        """[m] the default candidate heights above the floor: every metre from 1 m to 1 m under the top
+        (a 3 m office: 1, 2; a 5 m warehouse, whose top shelf holds a duck at 3 m: 1, 2, 3, 4). A 0.5 m
+        plane below them was the default while its confirmatory test ran; the test's office claim did not
+        hold on fresh seeds, so by its pre-registered rule it went back to being a variant
+        (config/variants/view_gain_low_plane_*.yaml; docs/height_band_confirmatory/STUDY.md)."""
+        return [float(h) for h in np.arange(1.0, max(top - floor - 1.0, 1.0) + 1e-9, 1.0)]
 
     @classmethod
     def from_params(cls, params, rng, world):
