@@ -35,6 +35,7 @@ def run_trial(out, world, strategy, duration):
     if not trial_dir.is_complete(out):
         cmd = [sys.executable, '-m', 'uav_explorer.trial.command', 'engine:=inproc', 'world:=' + world,
                'strategy:=' + strategy, 'seed:=0', 'duration:=%g' % duration, 'out:=' + out, 'overwrite:=true']
+        os.makedirs(os.path.dirname(out.rstrip('/')), exist_ok=True)
         with open(out.rstrip('/') + '.log', 'w') as log:
             subprocess.run(cmd, stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
     return trial_dir.read_summary(out)
