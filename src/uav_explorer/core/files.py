@@ -1,5 +1,6 @@
 """Files written so that a reader never sees half of one, and read with errors that name them. ROS-free."""
 import errno
+import io
 import json
 import os
 import tempfile
@@ -29,6 +30,13 @@ def write_atomic(path, text):
         if os.path.exists(tmp):
             os.unlink(tmp)
         raise
+
+
+def write_png(path, fig, dpi=110):
+    """Writes a matplotlib figure to path as PNG, atomically (the caller closes the figure)."""
+    buf = io.BytesIO()
+    fig.savefig(buf, format='png', dpi=dpi)
+    write_atomic(path, buf.getvalue())
 
 
 def read_json(path):

@@ -16,13 +16,13 @@ TRIAL_DIR is a trial directory (its ``map.bt`` is scored, its ``summary.json`` n
 per map. Exit status 2 on bad input, with the reason; nothing is written then.
 """
 import argparse
-import io
 import json
 import os
 import sys
 
 import numpy as np
 
+from uav_explorer.core.files import write_png
 from uav_explorer.evaluation import scoring, trial_dir
 from uav_explorer.core.world import load_world
 
@@ -179,11 +179,9 @@ def plot(results, labels, world_name, path):
         ax_s.legend(loc='lower right', fontsize=8)
         fig.suptitle('What the maps missed of the targets: world %s' % world_name)
         fig.tight_layout()
-        buf = io.BytesIO()
-        fig.savefig(buf, format='png', dpi=110)
+        write_png(path, fig)
     finally:
         plt.close(fig)
-    trial_dir.write_atomic(path, buf.getvalue())
 
 
 def parser():

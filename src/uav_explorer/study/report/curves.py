@@ -1,7 +1,6 @@
 """Coverage curves of a sweep's trials (the paper's Fig. 6): reading coverage.csv, the mean and 95 %
 confidence band over seeds, the figures. ROS-free (numpy, scipy, matplotlib with the Agg backend)."""
 import csv
-import io
 import logging
 import math
 import os
@@ -12,7 +11,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from scipy import stats  # noqa: E402
 
-from uav_explorer.evaluation.trial_dir import write_atomic  # noqa: E402
+from uav_explorer.core.files import write_png  # noqa: E402
 
 LOG = logging.getLogger(__name__)
 
@@ -83,12 +82,7 @@ def plot_world(curves, world, out_dir, strategies):
         try:
             for ax, metric in zip(axes[0], metrics):
                 for s, cs in curves.items():
-                    colour = 'C%d' % (strategies.index(s) % 10)
-                    mean, half = band(cs, grid, metric)
-                    ax.plot(grid, mean, color=colour, label='%s (n=%d)' % (s, len(cs)))
-                    if half is not None:   # a fraction's band ends at 0 and 100 %
-                        ax.fill_between(grid, np.clip(mean - half, 0, 100), np.clip(mean + half, 0, 100),
-                                        color=colour, alpha=0.2, linewidth=0)
+                    draw_band(ax, grid, cs, metric, s, strategies, alpha=0.2)
                 ax.set_xlabel('sim time [s]')
                 ax.set_ylabel('%s [%%]' % metric.replace('_', ' '))
                 ax.set_xlim(0.0, max(grid[-1], CURVE_STEP))
@@ -97,14 +91,23 @@ def plot_world(curves, world, out_dir, strategies):
             what = 'mesh coverage' if name == 'curves' else 'target and surface completeness'
             fig.suptitle('%s: %s vs sim time, mean and 95 %% CI over %s' % (world, what, seeds))
             fig.tight_layout()
-            buf = io.BytesIO()
-            fig.savefig(buf, format='png', dpi=110)
+            path = os.path.join(out_dir, '%s_%s.png' % (name, world))
+            write_png(path, fig)
         finally:
             plt.close(fig)
-        path = os.path.join(out_dir, '%s_%s.png' % (name, world))
-        write_atomic(path, buf.getvalue())
         paths.append(path)
     return paths
+
+
+def draw_band(ax, grid, cs, metric, strategy, strategies, alpha):
+    """One strategy's mean curve of metric over its seeds on ax, with its 95 % band (clipped to
+    0-100 %: a fraction's band ends there); its colour is fixed by its place in strategies."""
+    colour = 'C%d' % (strategies.index(strategy) % 10)
+    mean, half = band(cs, grid, metric)
+    ax.plot(grid, mean, color=colour, label='%s (n=%d)' % (strategy, len(cs)))
+    if half is not None:
+        ax.fill_between(grid, np.clip(mean - half, 0, 100), np.clip(mean + half, 0, 100), color=colour,
+                        alpha=alpha, linewidth=0)
 
 
 #: the recall curve's metric (the Tanks-and-Temples recall of the targets at 5 cm, every few seconds)
@@ -130,12 +133,7 @@ def plot_recall(curves, world, out_dir, strategies, metric=RECALL):
             cs = curves.get(s)
             if not cs:
                 continue
-            colour = 'C%d' % (strategies.index(s) % 10)
-            mean, half = band(cs, grid, metric)
-            ax.plot(grid, mean, color=colour, label='%s (n=%d)' % (s, len(cs)))
-            if half is not None:
-                ax.fill_between(grid, np.clip(mean - half, 0, 100), np.clip(mean + half, 0, 100), color=colour,
-                                alpha=0.18, linewidth=0)
+            draw_band(ax, grid, cs, metric, s, strategies, alpha=0.18)
         ax.axhline(90.0, color='0.4', linestyle=':', linewidth=1)
         ax.set_xlabel('sim time [s]')
         ax.set_ylabel('target recall at 5 cm [%]')
@@ -145,12 +143,10 @@ def plot_recall(curves, world, out_dir, strategies, metric=RECALL):
         ax.legend(loc='lower right', fontsize='small')
         ax.set_title('%s: target recall vs sim time, mean and 95 %% CI over seeds' % world)
         fig.tight_layout()
-        buf = io.BytesIO()
-        fig.savefig(buf, format='png', dpi=110)
+        path = os.path.join(out_dir, 'recall_%s.png' % world)
+        write_png(path, fig)
     finally:
         plt.close(fig)
-    path = os.path.join(out_dir, 'recall_%s.png' % world)
-    write_atomic(path, buf.getvalue())
     return [path]
 
 
