@@ -67,17 +67,26 @@ class RoslaunchFaultsCheck(unittest.TestCase):
         out, _ = self.trial.communicate(timeout=timeout)
         return ''.join(lines) + out
 
-    def test_a_killed_node_is_named_in_the_summary_at_the_sim_time_it_died(self):
-        out = os.path.join(self.root, 'killed')
+    def signal_occupancy_grid(self, out, sig, after):
+        """Launches a trial into out and sends occupancy_grid sig `after` s into it; returns (lines, pid)."""
         lines = self.launch(out)
-        time.sleep(8)
+        time.sleep(after)
         pid = pid_of('occupancy_grid', self.trial.pid)
         self.assertIsNotNone(pid)
-        os.kill(pid, signal.SIGKILL)
-        log = self.finish(lines, 240)
+        os.kill(pid, sig)
+        return lines, pid
+
+    def failed_summary(self, out, log):
         with open(os.path.join(out, 'summary.json')) as f:
             s = json.load(f)
         self.assertEqual(s['status'], 'failed', log[-2000:])
+        return s
+
+    def test_a_killed_node_is_named_in_the_summary_at_the_sim_time_it_died(self):
+        out = os.path.join(self.root, 'killed')
+        lines, _ = self.signal_occupancy_grid(out, signal.SIGKILL, 8)
+        log = self.finish(lines, 240)
+        s = self.failed_summary(out, log)
         m = re.match(r'occupancy_grid died \(exit -9\) at t=([0-9.]+) s of 60 s', s['reason'])
         self.assertIsNotNone(m, s["reason"] + "\n" + log[-4000:])
         with open(os.path.join(out, 'coverage.csv')) as f:
@@ -88,18 +97,12 @@ class RoslaunchFaultsCheck(unittest.TestCase):
     def test_a_node_that_stops_acknowledging_is_named_when_the_trial_stalls(self):
         self.master.setParam('/experiment_monitor/stall_timeout', 15.0)
         out = os.path.join(self.root, 'stopped')
-        lines = self.launch(out)
-        time.sleep(5)
-        pid = pid_of('occupancy_grid', self.trial.pid)
-        self.assertIsNotNone(pid)
-        os.kill(pid, signal.SIGSTOP)
+        lines, pid = self.signal_occupancy_grid(out, signal.SIGSTOP, 5)
         try:
             log = self.finish(lines, 240)
         finally:
             os.kill(pid, signal.SIGCONT)
-        with open(os.path.join(out, 'summary.json')) as f:
-            s = json.load(f)
-        self.assertEqual(s['status'], 'failed', log[-2000:])
+        s = self.failed_summary(out, log)
         self.assertRegex(s['reason'], r'^no progress of sim time for 15 s \(stuck at t=[0-9.]+ s\): the sim waits '
                                       r'for .*occupancy_grid has handled up to [0-9.]+ s')
 
