@@ -33,22 +33,26 @@ GLOBAL_TOPICS = {'/clock', '/tf', '/tf_static', '/rosout', '/rosout_agg'}
 GLOBAL_PARAMS = ('/use_sim_time', '/rosdistro', '/rosversion', '/run_id', '/roslaunch/')
 
 
-def graph_of(port):
-    """(topics, services, parameter names) on the master at port, once the trial's nodes are up."""
+def graph_of(port, topics=(), services=(), params=()):
+    """(topics, services, parameter names) on the master at port, once every one named is there: the
+    nodes register one by one, and on a loaded machine the monitor can be up long before
+    octomap_server has offered its services."""
     import rosgraph
     import time
     master = rosgraph.Master('/check_namespace', master_uri='http://127.0.0.1:%d' % port)
-    deadline = time.monotonic() + 120
+    deadline = time.monotonic() + 300
+    seen = (set(), set(), set())
     while time.monotonic() < deadline:
         try:
             pubs, subs, srvs = master.getSystemState()
-            names = {n for _, nodes in pubs + subs for n in nodes}
-            if any(n.endswith('/experiment_monitor') for n in names) and any(t.endswith('/coverage') for t, _ in pubs):
-                return ({t for t, _ in pubs + subs}, {s for s, _ in srvs}, set(master.getParamNames()))
+            seen = ({t for t, _ in pubs + subs}, {s for s, _ in srvs}, set(master.getParamNames()))
         except Exception:  # the master is not up yet
             pass
+        if set(topics) <= seen[0] and set(services) <= seen[1] and set(params) <= seen[2]:
+            return seen
         time.sleep(0.5)
-    raise AssertionError('the trial did not come up on port %d' % port)
+    raise AssertionError('after 300 s the trial on port %d still lacks %s' % (port, sorted(
+        (set(topics) - seen[0]) | (set(services) - seen[1]) | (set(params) - seen[2]))))
 
 
 class TrialsCheck(unittest.TestCase):
@@ -57,7 +61,9 @@ class TrialsCheck(unittest.TestCase):
         port = free_port()
         proc = launch(os.path.join(root, 'uav1'), port, ns='uav1', duration=20, record='true')
         try:
-            topics, services, params = graph_of(port)
+            topics, services, params = graph_of(port, topics=('/uav1/coverage', '/uav1/scan'),
+                                                services=('/uav1/octomap_binary', '/uav1/plan_path'),
+                                                params=('/uav1/nbv_planner/strategy',))
             proc.communicate(timeout=600)
         finally:
             if proc.poll() is None:
@@ -65,11 +71,8 @@ class TrialsCheck(unittest.TestCase):
         self.assertEqual(proc.returncode, 0)
         stray = sorted(t for t in topics - GLOBAL_TOPICS if not t.startswith('/uav1/'))
         self.assertEqual(stray, [], 'topics outside /uav1')
-        self.assertIn('/uav1/scan', topics)
-        self.assertIn('/uav1/octomap_binary', services)
         self.assertEqual(sorted(s for s in services if not s.startswith(('/uav1/', '/rosout/'))), [])
         self.assertEqual(sorted(p for p in params if not p.startswith(('/uav1/',) + GLOBAL_PARAMS)), [])
-        self.assertIn('/uav1/nbv_planner/strategy', params)
         plain = run_trial(os.path.join(root, 'plain'), 600, duration=20)
         self.assertEqual(plain.returncode, 0)
         for name in ('coverage.csv', 'map.bt', 'reconstruction.ply', 'overview.png'):
