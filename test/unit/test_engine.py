@@ -127,6 +127,30 @@ def test_the_trial_command_exits_0_for_an_ok_trial_and_130_when_stopped(tmp_path
     assert s['status'] == 'failed' and s['reason'].startswith('interrupted at t=')
 
 
+@pytest.mark.parametrize('engine_name', ['inproc', 'ros'])
+def test_a_ctrl_c_as_the_folder_is_taken_stops_the_trial_with_exit_130(tmp_path, monkeypatch, capsys, engine_name):
+    # the moment the previous test can only hit by chance: the signal arrives while the folder's lock is
+    # written, before anything of the trial is built
+    from uav_explorer.trial import command
+    taken = command.Owner.__init__
+
+    def take_then_ctrl_c(self, *a, **kw):
+        taken(self, *a, **kw)
+        os.kill(os.getpid(), signal.SIGINT)
+    monkeypatch.setattr(command.Owner, '__init__', take_then_ctrl_c)
+    monkeypatch.setattr(command, 'Run', None)  # the graph must not be started
+    out = tmp_path / 'stop'
+    assert command.run(['engine:=' + engine_name, 'out:=%s' % out, 'duration:=300']) == 130
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # handed back
+    err = capsys.readouterr().err
+    assert 'Traceback' not in err and 'stopped' in err
+    if engine_name == 'inproc':  # the engine stops at its first step and says so
+        s = json.load(open(out / 'summary.json'))
+        assert s['status'] == 'failed' and s['reason'].startswith('interrupted at t=')
+    else:
+        assert not (out / 'summary.json').exists()
+
+
 def test_a_ctrl_c_while_the_engine_is_being_built_stops_the_trial_with_exit_130(tmp_path):
     proc = subprocess.Popen([sys.executable, '-m', 'uav_explorer.trial.command', 'engine:=inproc',
                              'out:=%s' % (tmp_path / 'stop'), 'duration:=300'], stdout=subprocess.PIPE,

@@ -173,6 +173,18 @@ def run(items, port=None, echo=None, err=None):
         return EXIT_REFUSED
     out = args['out'] if os.path.isabs(args['out']) else os.path.join(os.getcwd(), args['out'])
     args['out'] = out
+    # from the moment the folder is taken, a Ctrl-C (or SIGTERM, SIGHUP) is a request to stop: the
+    # engine stops at its first step, the graph is not started; both exit 130
+    asked = []
+    early = {s: signal.signal(s, lambda *_: asked.append(1)) for s in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)}
+    try:
+        return _run_owned(args, out, asked, port, echo, err)
+    finally:
+        for s, h in early.items():
+            signal.signal(s, h)
+
+
+def _run_owned(args, out, asked, port, echo, err):
     try:
         owner = Owner(out, args.get('overwrite', 'false').lower() in ('true', '1'))
     except Refused as e:
@@ -187,9 +199,13 @@ def run(items, port=None, echo=None, err=None):
     echo.flush()
     if engine == 'inproc':
         try:
-            return run_inproc(args, echo, err)
+            return run_inproc(args, echo, err, asked)
         finally:
             owner.release()
+    if asked:
+        owner.release()
+        err.write('trial: stopped before the graph was started\n')
+        return EXIT_STOPPED
     if master:  # the user's own master (master:=URI): the trial shares it
         port = None
     elif port is None or port == 0:  # a master of its own, on a free port: two trials never meet
@@ -220,29 +236,25 @@ def run(items, port=None, echo=None, err=None):
     return code
 
 
-def run_inproc(args, echo, err):
-    """The trial in this process (uav_explorer.engine): the same checks, files and exit codes."""
-    # a Ctrl-C while the engine is loaded and built (the scorer's grids take seconds) stops the trial
-    # at its first step, as one during the run does: exit code 130 and a summary that says stopped
-    asked = []
-    old = {s: signal.signal(s, lambda *_: asked.append(1)) for s in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)}
+def run_inproc(args, echo, err, asked):
+    """The trial in this process (uav_explorer.engine): the same checks, files and exit codes.
+
+    asked (list): non-empty once a stop was asked for (run's signal handlers append to it). One while
+    the engine is loaded and built (the scorer's grids take seconds) stops the trial at its first
+    step, as one during the run does: exit code 130 and a summary that says stopped."""
+    import logging
+    from uav_explorer.core import params
+    from uav_explorer.core.world import WorldError
+    from uav_explorer.engine import launch
+    from uav_explorer.engine.trial import Engine
+    logging.basicConfig(level=logging.INFO, format='[%(levelname)s] %(name)s: %(message)s', stream=echo)
+    logging.getLogger('uav_explorer').setLevel(logging.INFO)
     try:
-        import logging
-        from uav_explorer.core import params
-        from uav_explorer.core.world import WorldError
-        from uav_explorer.engine import launch
-        from uav_explorer.engine.trial import Engine
-        logging.basicConfig(level=logging.INFO, format='[%(levelname)s] %(name)s: %(message)s', stream=echo)
-        logging.getLogger('uav_explorer').setLevel(logging.INFO)
-        try:
-            engine = Engine(launch.load(args), say=lambda text: (echo.write(text + '\n'), echo.flush()))
-        except (params.ParamError, WorldError, trial_dir.TrialExists, OSError, ValueError) as e:
-            err.write('trial: refused: %s\n' % e)
-            return EXIT_REFUSED
-        status, reason = engine.run(stop=lambda: bool(asked))
-    finally:
-        for s, h in old.items():
-            signal.signal(s, h)
+        engine = Engine(launch.load(args), say=lambda text: (echo.write(text + '\n'), echo.flush()))
+    except (params.ParamError, WorldError, trial_dir.TrialExists, OSError, ValueError) as e:
+        err.write('trial: refused: %s\n' % e)
+        return EXIT_REFUSED
+    status, reason = engine.run(stop=lambda: bool(asked))
     if status == 'ok':
         return EXIT_OK
     err.write('trial: %s: %s\n' % ('stopped' if asked else 'failed', reason))
