@@ -473,3 +473,26 @@ def test_a_second_sweep_on_a_folder_is_refused_naming_the_owner(tmp_path):
         a = sweep_args.parser().parse_args(['--worlds', 'single_target', '--strategies', 'frontier', '--out', str(out)])
         with pytest.raises(sweep.SweepError, match=r'another sweep is running in it \(pid 4242 on somewhere since'):
             sweep.run(a)
+
+
+def test_the_folder_a_killed_worker_left_is_removed_and_no_other(fake, monkeypatch):
+    # a worker killed (SIGKILL) between its trial's end and its own clean-up leaves its private folder,
+    # with the trial's files; a later task, or the sweep's end, removes it, and only folders of
+    # workers that no longer run on this host
+    import socket
+    import tempfile
+    from uav_explorer.study.sweep import task as sweep_task
+    tmp = fake / 'tmp'
+    tmp.mkdir()
+    monkeypatch.setattr(tempfile, 'tempdir', str(tmp))
+    gone = subprocess.Popen(['true'])
+    gone.wait()
+    host = socket.gethostname()
+    left = tmp / ('%s%s-%d-abc123' % (sweep_task.PREFIX, host, gone.pid))
+    alive = tmp / ('%s%s-%d-def456' % (sweep_task.PREFIX, host, os.getppid()))
+    elsewhere = tmp / ('%sother-host-%d-ghi789' % (sweep_task.PREFIX, gone.pid))
+    for d in (left, alive, elsewhere):
+        (d / 'trial').mkdir(parents=True)
+        (d / 'trial' / 'map.bt').write_bytes(b'x' * 100)
+    assert sweep.run(args(fake / 'out', '--seeds', '1')) == 0
+    assert sorted(n for n in os.listdir(tmp) if n.startswith(sweep_task.PREFIX)) == sorted([alive.name, elsewhere.name])

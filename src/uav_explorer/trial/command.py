@@ -292,10 +292,13 @@ def main(argv=None):
     except _StoppedEarly:
         return EXIT_STOPPED
     finally:
-        for s, h in old.items():
-            signal.signal(s, h)
+        # the parent's SIGTERM may come now, after the trial: it must not end the clean-up half way
+        for s in old:
+            signal.signal(s, signal.SIG_IGN)
         if a.orphan_cleanup and os.getppid() != parent:
             shutil.rmtree(a.orphan_cleanup, ignore_errors=True)
+        for s, h in old.items():
+            signal.signal(s, h)
 
 
 class _StoppedEarly(BaseException):

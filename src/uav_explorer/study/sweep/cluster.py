@@ -90,6 +90,15 @@ class Cluster:
             return 0
         return int(sum(w.get('resources', {}).get('trial', 0) for w in workers))
 
+    def clear_stale(self):
+        """Has every worker remove the private folders that killed workers of its host left
+        (task.clear_stale): a worker that is restarted after a SIGKILL may get no task again."""
+        from uav_explorer.study.sweep import task
+        try:
+            self.client.run(task.clear_stale)
+        except Exception:   # a worker or the scheduler gone: nothing to clear there
+            pass
+
     def close(self):
         for thing in (self.client, self.local):
             if thing is not None:

@@ -170,6 +170,7 @@ def run(a, stream=None):
         for s, h in old.items():
             signal.signal(s, h)
         if cluster:
+            cluster.clear_stale()
             cluster.close()
         wall = time.monotonic() - t0
         record['runs'].append({'jobs': slots, 'scheduler': a.scheduler or a.scheduler_file or None,

@@ -20,15 +20,57 @@ import time
 from functools import lru_cache
 
 from uav_explorer.core import resources
+from uav_explorer.trial import processes as trial_processes
 
 #: [s] between looks at the abort event (a round trip to the scheduler)
-
-from uav_explorer.trial import processes as trial_processes
 ABORT_POLL = 1.0
 #: [s] the trial gets after SIGTERM to stop (roslaunch's own SIGINT then SIGTERM steps take ~20 s)
 STOP_WAIT = 45.0
 #: overrides the version a worker reports (a test's way to stand for a worker of another version)
 VERSION_ENV = 'UAV_EXPLORER_VERSION'
+#: a trial's private folder is PREFIX + '<host>-<worker pid>-' + a random part, so that the folder of
+#: a worker that was killed (its own clean-up never ran) is known for one that nobody owns any more
+PREFIX = 'uav_explorer_trial_'
+
+
+def clear_stale(work_root=None):
+    """Removes the private folders in `work_root` (default: the system's temp folder) of workers on
+    this host that no longer run: a worker killed between its trial's end and its own clean-up leaves
+    its folder, with the trial's files, behind. Every task calls it before it makes its own folder,
+    and the sweep has every worker call it at the end. Returns the names it removed."""
+    root = work_root or tempfile.gettempdir()
+    mine = socket.gethostname() + '-'
+    removed = []
+    try:
+        names = os.listdir(root)
+    except OSError:
+        return removed
+    for name in names:
+        if not name.startswith(PREFIX + mine):
+            continue
+        parts = name[len(PREFIX + mine):].split('-')
+        if len(parts) != 2 or not parts[0].isdigit():
+            continue
+        pid = int(parts[0])
+        if pid == os.getpid() or _alive(pid):
+            continue
+        shutil.rmtree(os.path.join(root, name), ignore_errors=True)
+        removed.append(name)
+    return removed
+
+
+def _alive(pid):
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    try:
+        with open('/proc/%d/stat' % pid) as f:
+            return f.read().rsplit(')', 1)[1].split()[0] != 'Z'
+    except (OSError, IndexError):
+        return True
 
 
 @lru_cache(maxsize=1)
@@ -142,7 +184,8 @@ def run_trial(spec, version, abort=None, timeout=None, topic=None, work_root=Non
         event = Event(abort)
         if event.is_set():   # queued when the sweep stopped: nothing to start
             return dict(base, status='aborted', exit=None, wall_s=0.0, tar=None, reason='stopped by the sweep')
-    work = tempfile.mkdtemp(prefix='uav_explorer_trial_', dir=work_root)
+    clear_stale(work_root)
+    work = tempfile.mkdtemp(prefix='%s%s-%d-' % (PREFIX, socket.gethostname(), os.getpid()), dir=work_root)
     try:
         out, logs = os.path.join(work, 'trial'), os.path.join(work, 'logs')
         os.makedirs(logs)
