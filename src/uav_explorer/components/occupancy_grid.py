@@ -6,7 +6,7 @@ free, and beams without return (`ret` = 0) free up to clear_range. Bounds come f
 """
 from uav_explorer.core import lidar
 from uav_explorer.core.params import Param, Spec, at_least, between, non_negative, one_of, positive, probability
-from uav_explorer.core.status import FRONTIER, INFLATED, OCCUPIED, FREE, STATUS_MASK
+from uav_explorer.core.status import FRONTIER, OCCUPIED, FREE, STATUS_MASK
 from uav_explorer.mapping.grid import OccupancyGrid
 
 PARAMS = Spec('occupancy_grid', [

@@ -35,7 +35,6 @@ import time
 
 import yaml
 
-from uav_explorer.core.files import disk_full, write_atomic
 from uav_explorer.evaluation import trial_dir
 from uav_explorer.trial.args import Refused, check_args, parse_args
 from uav_explorer.trial.launch_log import Watch
