@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """rostest checker: the modular workflow as a user runs it, with the launch files' own defaults —
 sim.launch alone, and sim.launch + mapping.launch started together or a minute apart — flies 60 s
-of sim time without a stall, at the usual real-time factor, and the mapping nodes keep up with the sim
+of sim time without a stall (the sim clock never stands still), and the mapping nodes keep up with the sim
 once they have joined (a node that joins late is due only from the inputs published after it came).
 Each case runs more than once: the race it guards against was intermittent."""
 import subprocess
@@ -17,7 +17,13 @@ from nav_msgs.msg import Odometry
 from uav_explorer.msg import Coverage
 
 FLIGHT = 60.0       # [s] of sim time
-MIN_RTF = 1.0       # the sim with the mapping nodes runs at about 3x on two cores; alone far faster
+# A stall is the sim's clock standing still (the lock-step barrier waiting for a node that never
+# answers), not a slow machine: the sim with the mapping nodes runs at about 3x real time on two quiet
+# cores, but under load (another trial beside it) at well under 1x, and a check of the speed failed
+# there on a flight that never stopped. So the clock must never stand still for STALL s of wall time,
+# and the flight must end within LIMIT s (a real-time factor of 0.2: far below any loaded run seen).
+STALL = 20.0        # [s] of wall time
+LIMIT = FLIGHT / 0.2 + 30.0
 
 
 class LateJoinCheck(unittest.TestCase):
@@ -89,15 +95,20 @@ class LateJoinCheck(unittest.TestCase):
         with self.lock:
             self.t0 = self.t
         t0, wall0 = self.t0, time.monotonic()
-        budget = FLIGHT / MIN_RTF + 30.0
-        while time.monotonic() - wall0 < budget:
+        last_t, moved_at = t0, wall0
+        while time.monotonic() - wall0 < LIMIT:
             t, cov = self.now()
             if t >= t0 + FLIGHT:
                 break
+            if t > last_t:
+                last_t, moved_at = t, time.monotonic()
+            self.assertLess(time.monotonic() - moved_at, STALL,
+                            'stalled: the sim clock stood at t=%.2f s for %.0f s of wall, %.2f s of sim after '
+                            'the start (t=%.2f s)' % (t, time.monotonic() - moved_at, t - t0, t0))
             time.sleep(0.2)
         t, cov = self.now()
         wall = time.monotonic() - wall0
-        self.assertGreaterEqual(t, t0 + FLIGHT, 'stalled: %.2f s of sim in %.0f s of wall (from t=%.2f s)'
+        self.assertGreaterEqual(t, t0 + FLIGHT, 'too slow: %.2f s of sim in %.0f s of wall (from t=%.2f s)'
                                 % (t - t0, wall, t0))
         if mapping_after is not None:
             self.assertGreater(cov, t - 1.0, 'the grid crawls behind the sim: coverage at %.2f s, the sim at %.2f s'
