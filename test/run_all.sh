@@ -10,7 +10,7 @@ mode=${1:-all}
 filter=${2:-}
 unit_rc=0
 if [ "$mode" != "--rostest-only" ]; then
-  python -m pytest -q test/unit
+  python -m pytest -q --durations=15 test/unit  # the 15 slowest, so a run shows where its time goes
   unit_rc=$?
 fi
 passed=0; failed=0; failures=""
