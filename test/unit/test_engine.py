@@ -140,8 +140,9 @@ def test_a_ctrl_c_as_the_folder_is_taken_stops_the_trial_with_exit_130(tmp_path,
     monkeypatch.setattr(command.Owner, '__init__', take_then_ctrl_c)
     monkeypatch.setattr(command, 'Run', None)  # the graph must not be started
     out = tmp_path / 'stop'
+    before = signal.getsignal(signal.SIGINT)  # Python's own, or SIG_IGN in a job started in the background
     assert command.run(['engine:=' + engine_name, 'out:=%s' % out, 'duration:=300']) == 130
-    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # handed back
+    assert signal.getsignal(signal.SIGINT) is before  # handed back
     err = capsys.readouterr().err
     assert 'Traceback' not in err and 'stopped' in err
     if engine_name == 'inproc':  # the engine stops at its first step and says so
