@@ -14,6 +14,7 @@ from uav_explorer.components import octomap_server
 from uav_explorer.core import files
 from uav_explorer.engine import launch
 from uav_explorer.engine.trial import Engine
+from uav_explorer.trial import processes as trial_processes
 
 pytestmark = pytest.mark.integration  # it runs trials: not in `make unit`
 
@@ -167,14 +168,6 @@ def test_a_ctrl_c_while_the_engine_is_being_built_stops_the_trial_with_exit_130(
     assert s['status'] == 'failed' and s['reason'].startswith('interrupted at t=')
 
 
-def _alive(pid):
-    try:
-        with open('/proc/%d/stat' % pid) as f:
-            return f.read().rsplit(')', 1)[1].split()[0] != 'Z'
-    except OSError:
-        return False
-
-
 @pytest.mark.parametrize('after', [0.0, 0.5, 1.5, 4.0])
 def test_a_trial_whose_sweep_worker_dies_removes_its_private_folder_whenever_it_dies(tmp_path, after):
     # what a sweep task does: the trial command in a private folder, told to die with the worker and to
@@ -191,7 +184,7 @@ def test_a_trial_whose_sweep_worker_dies_removes_its_private_folder_whenever_it_
         capture_output=True, text=True, timeout=60)
     pid = int(worker.stdout.split()[0])
     deadline = time.monotonic() + 60
-    while (_alive(pid) or work.exists()) and time.monotonic() < deadline:
+    while (trial_processes.alive(pid) or work.exists()) and time.monotonic() < deadline:
         time.sleep(0.1)
-    assert not _alive(pid), 'the trial command lives on after its worker died'
+    assert not trial_processes.alive(pid), 'the trial command lives on after its worker died'
     assert not work.exists(), 'the private folder is left: %s' % sorted(os.listdir(work))

@@ -37,6 +37,18 @@ def free_port():
         return s.getsockname()[1]
 
 
+def alive(pid):
+    """Whether process `pid` runs (from /proc: a zombie does not; one whose stat cannot be read as
+    expected counts as running, so that nothing of it is taken for left behind)."""
+    try:
+        with open('/proc/%d/stat' % pid) as f:
+            stat = f.read()
+    except OSError:
+        return False
+    fields = stat[stat.rfind(')') + 2:].split()
+    return not fields or fields[0] != 'Z'
+
+
 def descendants(root):
     """The pids of every living descendant of `root` (from /proc), deepest last."""
     children = {}

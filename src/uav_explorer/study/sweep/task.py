@@ -39,38 +39,29 @@ def clear_stale(work_root=None):
     its folder, with the trial's files, behind. Every task calls it before it makes its own folder,
     and the sweep has every worker call it at the end. Returns the names it removed."""
     root = work_root or tempfile.gettempdir()
-    mine = socket.gethostname() + '-'
+    mine = _own_prefix()
     removed = []
     try:
         names = os.listdir(root)
     except OSError:
         return removed
     for name in names:
-        if not name.startswith(PREFIX + mine):
+        if not name.startswith(mine):
             continue
-        parts = name[len(PREFIX + mine):].split('-')
+        parts = name[len(mine):].split('-')
         if len(parts) != 2 or not parts[0].isdigit():
             continue
         pid = int(parts[0])
-        if pid == os.getpid() or _alive(pid):
+        if pid == os.getpid() or trial_processes.alive(pid):
             continue
         shutil.rmtree(os.path.join(root, name), ignore_errors=True)
         removed.append(name)
     return removed
 
 
-def _alive(pid):
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:
-        return True
-    try:
-        with open('/proc/%d/stat' % pid) as f:
-            return f.read().rsplit(')', 1)[1].split()[0] != 'Z'
-    except (OSError, IndexError):
-        return True
+def _own_prefix(pid=None):
+    """PREFIX + '<this host>-', and with `pid` the worker's part too."""
+    return '%s%s-%s' % (PREFIX, socket.gethostname(), '' if pid is None else '%d-' % pid)
 
 
 @lru_cache(maxsize=1)
@@ -185,7 +176,7 @@ def run_trial(spec, version, abort=None, timeout=None, topic=None, work_root=Non
         if event.is_set():   # queued when the sweep stopped: nothing to start
             return dict(base, status='aborted', exit=None, wall_s=0.0, tar=None, reason='stopped by the sweep')
     clear_stale(work_root)
-    work = tempfile.mkdtemp(prefix='%s%s-%d-' % (PREFIX, socket.gethostname(), os.getpid()), dir=work_root)
+    work = tempfile.mkdtemp(prefix=_own_prefix(os.getpid()), dir=work_root)
     try:
         out, logs = os.path.join(work, 'trial'), os.path.join(work, 'logs')
         os.makedirs(logs)
