@@ -584,6 +584,23 @@ def test_a_pre_registered_family_is_judged_after_holm_and_says_so():
     assert 'Holm-adjusted p' in by['a beats c']['why'] and 'Holm' not in raw['why']
 
 
+def test_a_claim_of_the_family_that_cannot_be_tested_still_counts_in_the_correction():
+    """Holm over every claim the file pre-registered: a claim without trials (a strategy never run) is
+    not dropped from the family, or missing data would make the correction of the others milder."""
+    trials = [{'world': 'w', 'strategy': s, 'seed': seed, 'status': 'ok', 'mesh_coverage': cov + 0.001 * seed,
+               'dir': '/nowhere'} for seed in range(5) for s, cov in (('a', 0.90), ('b', 0.50))]
+    claim = {'kind': 'beats', 'metric': 'mesh_coverage', 'world': 'w', 'a': 'a', 'family': 'f'}
+    alone = report_claims.claims(trials, {'claims': [dict(claim, text='a beats b', b='b')]})[0]
+    rows = report_claims.claims(trials, {'claims': [dict(claim, text='a beats b', b='b'),
+                                                    dict(claim, text='a beats z', b='z'),
+                                                    dict(claim, text='a beats y', b='y')]})
+    by = {r['claim']: r for r in rows}
+    assert by['a beats z']['holds'] is None and by['a beats y']['holds'] is None   # not testable: no z, no y
+    assert by['a beats b']['p'] == alone['p']
+    assert by['a beats b']['p_holm'] == pytest.approx(min(1.0, 3 * alone['p']))   # m = 3, not 1
+    assert 'over the 3 claims of f (1 tested' in by['a beats b']['why']
+
+
 def test_the_recall_figure_has_every_strategy_with_the_column_and_leaves_older_records_out(tmp_path):
     sweep(tmp_path, {('office', 'frontier'): [0.6, 0.7], ('office', 'view_gain'): [0.8, 0.9]})
     for strategy, slope in (('frontier', 0.04), ('view_gain', 0.09)):

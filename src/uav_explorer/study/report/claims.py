@@ -245,18 +245,24 @@ def claims(trials, paper, alpha=ALPHA):
 
 
 def family_wise(rows, alpha=ALPHA):
-    """A pre-registered file's claims (``family``) judged together: Holm-Bonferroni over the claims of
-    the family that could be tested; a claim holds when its adjusted p (``p_holm``) < alpha. Claims
+    """A pre-registered file's claims (``family``) judged together: Holm-Bonferroni over every claim of
+    the family, as pre-registered; a claim that could not be tested (no trials, say) enters the
+    correction with p = 1, so missing data never makes the others' correction milder, and keeps its
+    verdict "not testable". A tested claim holds when its adjusted p (``p_holm``) < alpha. Claims
     without a family keep their verdicts."""
     for family in dict.fromkeys(r['family'] for r in rows if r.get('family')):
-        tested = [r for r in rows if r.get('family') == family and r['holds'] is not None and not math.isnan(r['p'])]
-        for r, adjusted in zip(tested, holm([r['p'] for r in tested])):
+        members = [r for r in rows if r.get('family') == family]
+        tested = [r['holds'] is not None and not math.isnan(r['p']) for r in members]
+        adjusted_all = holm([r['p'] if t else 1.0 for r, t in zip(members, tested)])
+        for r, t, adjusted in zip(members, tested, adjusted_all):
+            if not t:
+                continue
             r['p_holm'] = adjusted
             raw = r['holds']
             r['holds'] = adjusted < alpha
-            r['why'] = 'Holm-adjusted p = %.3g over the %d tested claims of %s (%s): %s' % (
-                adjusted, len(tested), family, 'holds' if r['holds'] else 'does not hold' if raw else 'fails already '
-                'before the correction', r['why'])
+            r['why'] = 'Holm-adjusted p = %.3g over the %d claims of %s (%d tested; %s): %s' % (
+                adjusted, len(members), family, sum(tested), 'holds' if r['holds'] else 'does not hold' if raw
+                else 'fails already before the correction', r['why'])
     return rows
 
 
