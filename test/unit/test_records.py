@@ -87,6 +87,9 @@ def test_world_file_of_the_package_is_kept_relative_a_users_own_as_is():
     assert shipped['world_file'] == os.path.join('config', 'worlds', 'single_target.yaml')
     package = os.path.dirname(os.path.dirname(worlds_dir()))
     assert os.path.isfile(os.path.join(package, shipped['world_file']))     # names a file of the package
+    held_out = records.portable({'world_file': '/any/ws/src/uav_explorer/config/worlds/held_out/atrium.yaml'})
+    assert held_out['world_file'] == os.path.join('config', 'worlds', 'held_out', 'atrium.yaml')
+    assert os.path.isfile(os.path.join(package, held_out['world_file']))
     own = {'world_file': '/data/config/worlds/my_room.yaml'}      # not a world of this package
     assert records.portable(own) == own
 

@@ -25,11 +25,14 @@ def write(tmp_path, text, name='w.yaml'):
     return str(p)
 
 
-@pytest.mark.parametrize('name', ['single_target', 'multiple_targets', 'pillars_and_boxes'])
-def test_shipped_worlds_load(name):
-    w = world.load_world(name)
-    assert w.name == name
-    assert w.targets
+def test_every_shipped_world_is_named_and_loads_the_held_out_ones_too():
+    names = world.world_names()
+    assert {'single_target', 'multiple_targets', 'office', 'warehouse', 'pillar_hall', 'held_out/atrium',
+            'held_out/car_park'} <= set(names)
+    for name in names:
+        w = world.load_world(name)
+        assert w.name == name.split('/')[-1]
+        assert w.targets
 
 
 def test_seed_geometry_of_single_target():
@@ -55,7 +58,7 @@ def test_all_shapes_of_the_design_example(tmp_path):
 def test_unknown_world_name_lists_the_valid_ones():
     with pytest.raises(world.WorldError) as e:
         world.load_world('no_such_world')
-    assert 'single_target' in str(e.value) and 'multiple_targets' in str(e.value)
+    assert 'single_target' in str(e.value) and 'held_out/atrium' in str(e.value)
 
 
 BAD = [

@@ -136,8 +136,14 @@ def worlds_dir():
 
 
 def world_names():
-    """list of str: names of the worlds shipped in config/worlds."""
-    return sorted(f[:-5] for f in os.listdir(worlds_dir()) if f.endswith('.yaml'))
+    """list of str: names of the worlds shipped in config/worlds, those of its sub-folders as
+    ``<folder>/<name>`` (the held-out worlds: ``held_out/atrium``)."""
+    names = []
+    for folder, _, found in os.walk(worlds_dir()):
+        rel = os.path.relpath(folder, worlds_dir())
+        names += [f[:-5] if rel == '.' else '%s/%s' % (rel.replace(os.sep, '/'), f[:-5])
+                  for f in found if f.endswith('.yaml')]
+    return sorted(names)
 
 
 def resolve(name_or_path):

@@ -91,8 +91,8 @@ def portable(summary):
     """The summary with a world file of this package named relative to it (no machine's path)."""
     path = summary.get('world_file')
     if isinstance(path, str) and os.path.isabs(path):
-        folder, name = os.path.split(os.path.normpath(path))
-        if folder.endswith(os.sep + WORLDS_DIR) and name.endswith('.yaml') and name[:-5] in world_names():
+        head, sep, name = os.path.normpath(path).rpartition(os.sep + WORLDS_DIR + os.sep)
+        if sep and name.endswith('.yaml') and name[:-5].replace(os.sep, '/') in world_names():
             summary = dict(summary, world_file=os.path.join(WORLDS_DIR, name))
     return summary
 
