@@ -5,7 +5,7 @@ import os
 import numpy as np
 import pytest
 
-from uav_explorer.study import records, sweep
+from uav_explorer.study import records
 from uav_explorer.study.sweep import args as sweep_args
 from uav_explorer.study.report import cli as report_cli
 from uav_explorer.evaluation.trial_dir import read_summary
