@@ -106,7 +106,7 @@ def full_record(path):
                  ', stopped by Ctrl-C' if r.get('interrupted') else ''))
     speed = trials * duration / wall if wall else float('nan')
     print('full sweep %s: %d trials of %g s run in %.0f s wall (%.2f h) over %d run(s), --jobs %s; '
-          'speed-up over real time %.2fx; median trial %.0f s wall; 80 trials at this pace: %.2f h (target <= 2 h)'
+          'speed-up over real time %.2fx; median trial %.0f s wall; 80 trials at this pace: %.2f h (target <= 3 h, goal 2 h)'
           % (os.path.basename(os.path.normpath(path)), trials, duration, wall, wall / 3600.0, len(runs),
              ','.join(map(str, jobs)), speed, statistics.median(per_trial) if per_trial else float('nan'),
              80 * duration / speed / 3600.0 if speed else float('nan')))
