@@ -2,18 +2,12 @@
 import os
 import platform
 
+from uav_explorer.core.machine import cpu_kind
+
 
 def describe():
-    """str: CPU model, core count, memory, Python and OS, for the first line of a benchmark."""
-    cpu = platform.processor() or 'unknown CPU'
-    try:
-        with open('/proc/cpuinfo') as f:
-            for line in f:
-                if line.startswith('model name'):
-                    cpu = line.split(':', 1)[1].strip()
-                    break
-    except OSError:
-        pass
+    """str: CPU model and numpy's SIMD level on it (which kernels ran, so which last bits a figure's
+    trials have), core count, memory, Python and OS, for the first line of a benchmark."""
     mem = ''
     try:
         with open('/proc/meminfo') as f:
@@ -21,8 +15,8 @@ def describe():
             mem = ', %.0f GiB' % (kb / 2 ** 20)
     except (OSError, ValueError, IndexError):
         pass
-    return 'machine: %s, %d cores%s, Python %s, %s' % (cpu, os.cpu_count() or 0, mem, platform.python_version(),
-                                                       platform.platform(terse=True))
+    return 'machine: %s, %d cores%s, Python %s, %s' % (cpu_kind(), os.cpu_count() or 0, mem,
+                                                       platform.python_version(), platform.platform(terse=True))
 
 
 if __name__ == '__main__':

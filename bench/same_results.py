@@ -74,6 +74,17 @@ def first_difference(a, b):
     return '%d vs %d lines' % (len(la), len(lb))
 
 
+def cpu_note(old, new):
+    """What the two summaries say of the CPU kinds they were made on (``versions.cpu``): a trial is
+    byte-identical to its record only on one kind."""
+    kinds = [(s.get('versions') or {}).get('cpu') for s in (old, new)]
+    if None in kinds:
+        return '[the %s does not say its CPU kind]' % ('record' if kinds[0] is None else 'trial')
+    if kinds[0] != kinds[1]:
+        return '[another CPU kind: the record %s, this trial %s]' % tuple(kinds)
+    return '[the same CPU kind: %s]' % kinds[0]
+
+
 def against_records(a, out):
     sweep = read_object(os.path.join(a.records, 'sweep.json'))
     duration = float(sweep['settings']['duration'])
@@ -116,6 +127,8 @@ def against_records(a, out):
                 added |= set(new) - set(old)
                 diffs += ['%s %r vs %r' % (k, v, new.get(k)) for k, v in sorted(old.items()) if new.get(k) != v]
                 same += not diffs
+                if diffs:
+                    diffs[-1] += ' ' + cpu_note(read_object(os.path.join(rec, 'summary.json')), ns)
                 print('  %s/%s/%d: %s (RTF %.2f)' % (w, s, seed, 'identical' if not diffs else
                                                      'DIFFERS: ' + '; '.join(diffs), ns.get('rtf', 0)), flush=True)
     if added:

@@ -11,7 +11,7 @@ import time
 import pytest
 
 from uav_explorer.components import octomap_server
-from uav_explorer.core import files
+from uav_explorer.core import files, machine
 from uav_explorer.engine import launch
 from uav_explorer.engine.trial import Engine
 from uav_explorer.trial import processes as trial_processes
@@ -39,6 +39,7 @@ def test_a_short_trial_writes_every_file_and_says_which_engine_ran_it(tmp_path):
     assert set(s['components_cpu_s']) >= {'sim', 'octomap_server', 'occupancy_grid', 'nbv_planner', 'controller',
                                           'experiment_monitor', 'laser_to_cloud', 'astar_planner'}
     assert s['components_cpu_s']['sim'] > 0 and not left_over(out)
+    assert s['versions']['cpu'] == machine.cpu_kind()   # which kernels ran: records agree to the bit on one kind
 
 
 def test_a_component_that_raises_fails_the_trial_naming_it_and_nothing_is_half_written(tmp_path, monkeypatch):

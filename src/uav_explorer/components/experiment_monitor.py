@@ -15,7 +15,7 @@ import time
 
 import numpy as np
 
-from uav_explorer.core import files, geometry
+from uav_explorer.core import files, geometry, machine
 from uav_explorer.core.params import Param, Spec, non_negative, positive
 from uav_explorer.evaluation import trial_dir
 
@@ -129,6 +129,8 @@ def variant_settings(path):
 
 
 def versions():
+    """summary.json's ``versions``: Python's and the packages' that a result depends on, and the kind of
+    CPU (``cpu``: numpy's SIMD level on it), as two records agree to the last bit only on one kind."""
     from importlib import metadata
     out = {'python': platform.python_version()}
     for dist in ('numpy', 'scipy', 'pybullet', 'octomap-python', 'opencv-python-headless'):
@@ -136,6 +138,7 @@ def versions():
             out[dist] = metadata.version(dist)
         except metadata.PackageNotFoundError:
             out[dist] = None
+    out['cpu'] = machine.cpu_kind()
     return out
 
 
