@@ -82,43 +82,59 @@ def vrml_voxels(path):
     return np.array(found, dtype=np.float64).reshape(-1, 3)
 
 
+#: [m] the climb's height, then [s] of sim time spinning on the spot
+CLIMB_TO, SPIN = 1.75, 12.0
+
+
 class MappingCheck(unittest.TestCase):
     def setUp(self):
         self.lock = threading.Lock()
         self.t = 0.0
+        self.spin_from = None   # sim time the climb reached CLIMB_TO
         self.coverage = []
         self.cmd = rospy.Publisher('cmd_vel', Twist, queue_size=10)
         rospy.Subscriber('ground_truth/state', Odometry, self.on_state, queue_size=None)
         rospy.Subscriber('coverage', Coverage, self.on_coverage, queue_size=None)
 
     def on_state(self, msg):
+        # the flight is keyed to the state, not to sim time: this node joins the running sim whenever
+        # its start-up lets it (sim.launch's defaults do not wait for it), and a climb timed from t = 0
+        # was cut short by a late join, leaving the map too little to grow by
         t = msg.header.stamp.to_sec()
-        cmd = Twist()
-        if t < 4.0:
-            cmd.linear.z = 0.4          # climb from the floor to ~1.8 m
-        elif t < 16.0:
-            cmd.angular.z = 0.6         # spin on the spot
-            cmd.linear.z = -0.05 if t < 10 else 0.05
         with self.lock:
+            if self.spin_from is None and msg.pose.pose.position.z >= CLIMB_TO:
+                self.spin_from = t
+            spin_from = self.spin_from
             self.t = t
-        if t < 16.0:
-            self.cmd.publish(cmd)
+        cmd = Twist()
+        if spin_from is None:
+            cmd.linear.z = 0.4          # climb from the floor to ~1.8 m
+        elif t < spin_from + SPIN:
+            cmd.angular.z = 0.6         # spin on the spot
+            cmd.linear.z = -0.05 if t < spin_from + SPIN / 2 else 0.05
+        else:
+            return
+        self.cmd.publish(cmd)
 
     def on_coverage(self, msg):
         with self.lock:
             self.coverage.append((msg.header.stamp.to_sec(), msg.mesh_coverage))
 
-    def wait_sim(self, t, wall_timeout):
+    def wait_flight(self, wall_timeout):
+        """Until the climb and the spin are done and 2 s of sim time more have passed."""
         end = time.monotonic() + wall_timeout
         while time.monotonic() < end and not rospy.is_shutdown():
             with self.lock:
-                if self.t >= t:
+                if self.spin_from is not None and self.t >= self.spin_from + SPIN + 2.0:
                     return
             time.sleep(0.1)
-        self.fail('sim time did not reach %.1f s' % t)
+        with self.lock:
+            self.fail('the flight did not end in %d s of wall: sim time %.1f s, %s' % (
+                wall_timeout, self.t, 'never at %.1f m' % CLIMB_TO if self.spin_from is None else
+                'spinning since t=%.1f s' % self.spin_from))
 
     def test_the_map_octomap_saver_would_save_reads_back_in_debians_tools(self):
-        self.wait_sim(18.0, 240)
+        self.wait_flight(240)
         folder = tempfile.mkdtemp(prefix='uav_explorer_octomap_msgs_')
         rospy.wait_for_service('octomap_binary', 30)
         binary = rospy.ServiceProxy('octomap_binary', GetOctomap)().map
@@ -150,7 +166,7 @@ class MappingCheck(unittest.TestCase):
         self.assertLess(len(vrml_voxels(os.path.join(folder, 'cleared.bt.wrl'))), len(voxels) // 10)
 
     def test_saved_map_is_on_true_surfaces_and_coverage_grows(self):
-        self.wait_sim(18.0, 240)
+        self.wait_flight(240)
         folder = tempfile.mkdtemp(prefix='uav_explorer_mapping_')
         bt = os.path.join(folder, 'map.bt')
         rospy.wait_for_service('octomap_server/save_map', 30)
