@@ -194,9 +194,9 @@ class MappingCheck(unittest.TestCase):
         with self.lock:
             cov = list(self.coverage)
         self.assertGreater(len(cov), 10)
-        early = [c for t, c in cov if t <= 3.0]
-        self.assertTrue(early)
-        self.assertGreater(cov[-1][1], early[0] + 0.1, 'mesh_coverage %s -> %s' % (early[0], cov[-1][1]))
+        # from the first row this node saw, on the floor before its climb (the quadrotor waits for it)
+        self.assertGreater(cov[-1][1], cov[0][1] + 0.1, 'mesh_coverage %s at t=%.1f s -> %s'
+                           % (cov[0][1], cov[0][0], cov[-1][1]))
         self.assertTrue(all(b >= a - 0.02 for (_, a), (_, b) in zip(cov, cov[1:])))
 
 
