@@ -113,7 +113,8 @@ def against_records(a, out):
                     continue
                 with open(os.path.join(rec, 'coverage.csv')) as f:
                     old_csv = f.read()
-                old = metrics(read_object(os.path.join(rec, 'summary.json')))
+                record = read_object(os.path.join(rec, 'summary.json'))
+                old = metrics(record)
                 diffs = []
                 columns = old_csv.split('\n', 1)[0].split(',')
                 added |= set(thinned.split('\n', 1)[0].split(',')) - set(columns)
@@ -128,7 +129,7 @@ def against_records(a, out):
                 diffs += ['%s %r vs %r' % (k, v, new.get(k)) for k, v in sorted(old.items()) if new.get(k) != v]
                 same += not diffs
                 if diffs:
-                    diffs[-1] += ' ' + cpu_note(read_object(os.path.join(rec, 'summary.json')), ns)
+                    diffs[-1] += ' ' + cpu_note(record, ns)
                 print('  %s/%s/%d: %s (RTF %.2f)' % (w, s, seed, 'identical' if not diffs else
                                                      'DIFFERS: ' + '; '.join(diffs), ns.get('rtf', 0)), flush=True)
     if added:
