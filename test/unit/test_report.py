@@ -619,3 +619,47 @@ def test_the_recall_figure_has_every_strategy_with_the_column_and_leaves_older_r
     paths = report_cli.write_report(str(tmp_path))
     assert str(tmp_path / 'recall_office.png') in paths
     assert (tmp_path / 'recall_office.png').read_bytes()[:8] == b'\x89PNG\r\n\x1a\n'
+
+
+def with_recall(folder, end):
+    """Adds a target_recall_10cm column to a trial's coverage.csv, rising linearly to end (0..1)."""
+    path = folder / 'coverage.csv'
+    lines = path.read_text().splitlines()
+    n = len(lines) - 1
+    path.write_text('\n'.join([lines[0] + ',target_recall_10cm'] + ['%s,%g' % (r, end * i / (n - 1))
+                                                                     for i, r in enumerate(lines[1:])]) + '\n')
+
+
+def test_the_failure_cases_name_every_failed_touching_or_short_trial_and_draw_them(tmp_path):
+    for seed, end in enumerate((0.95, 0.97, 0.62, 0.93)):
+        with_recall(add_trial(tmp_path, 'office', 'nbvp', seed, mesh_coverage=0.8), end)
+    for seed, end in enumerate((0.52, 0.55, 0.40, 0.53)):                     # none reach 90 %: not a case each
+        with_recall(add_trial(tmp_path, 'office', 'frontier', seed, mesh_coverage=0.8), end)
+    with_recall(add_trial(tmp_path, 'office', 'fuel', 0, mesh_coverage=0.8, collisions=2,
+                          collision_events=[{'t': 4.5, 'other': 'shelf_3', 'position': [1, 2, 1]},
+                                            {'t': 6.0, 'other': 'shelf_3', 'position': [1, 2, 1]}]), 0.99)
+    add_trial(tmp_path, 'office', 'fuel', 1, status='failed', curve=False)
+    add_trial(tmp_path, 'office', 'fuel', 2, status='failed', curve=False, reason='interrupted (Ctrl-C)')
+    paths = report_cli.write_report(str(tmp_path))
+    md = (tmp_path / 'table.md').read_text()
+    section = md[md.index('## Failure cases'):]
+    rows = [line for line in section.splitlines() if line.startswith('| office')]
+    assert rows == ['| office | frontier | 2 | far below its other seeds | target_recall_10cm 40.0 % at 10 s; '
+                    'the median seed 52.5 % |',                                  # the registry's order
+                    '| office | nbvp | 2 | short of 90 % | target_recall_10cm 62.0 % at 10 s; 3 of 4 seeds reach 90 % |',
+                    '| office | fuel | 0 | collision | 2 first at 4.5 s with shelf_3 |',
+                    '| office | fuel | 1 | failed | sim died |']          # not the interrupted seed 2
+    assert str(tmp_path / 'breakdown_office.png') in paths
+    assert (tmp_path / 'breakdown_office.png').read_bytes()[:8] == b'\x89PNG\r\n\x1a\n'
+
+
+def test_a_sweep_without_failure_cases_says_so_and_one_without_the_recall_column_has_no_breakdown(tmp_path):
+    good = tmp_path / 'good'
+    for seed in (0, 1):
+        with_recall(add_trial(good, 'office', 'fuel', seed, mesh_coverage=0.8), 0.95)
+    report_cli.write_report(str(good))
+    assert 'None: every trial is ok and collision-free, and no seed broke down.' in (good / 'table.md').read_text()
+    old = tmp_path / 'old'
+    add_trial(old, 'office', 'fuel', 0, mesh_coverage=0.8)
+    assert not [p for p in report_cli.write_report(str(old)) if 'breakdown' in p]
+    assert 'None: every trial is ok and collision-free.' in (old / 'table.md').read_text()
