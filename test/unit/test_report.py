@@ -649,11 +649,11 @@ def test_the_failure_cases_name_every_failed_touching_or_short_trial_and_draw_th
                     '| office | nbvp | 2 | short of 90 % | target_recall_10cm 62.0 % at 10 s; 3 of 4 seeds reach 90 % |',
                     '| office | fuel | 0 | collision | 2 first at 4.5 s with shelf_3 |',
                     '| office | fuel | 1 | failed | sim died |']          # not the interrupted seed 2
-    assert str(tmp_path / 'breakdown_office.png') in paths
-    assert (tmp_path / 'breakdown_office.png').read_bytes()[:8] == b'\x89PNG\r\n\x1a\n'
+    assert str(tmp_path / 'failures_office.png') in paths
+    assert (tmp_path / 'failures_office.png').read_bytes()[:8] == b'\x89PNG\r\n\x1a\n'
 
 
-def test_a_sweep_without_failure_cases_says_so_and_one_without_the_recall_column_has_no_breakdown(tmp_path):
+def test_a_sweep_without_failure_cases_says_so_and_one_without_the_recall_column_has_no_failures_figure(tmp_path):
     good = tmp_path / 'good'
     for seed in (0, 1):
         with_recall(add_trial(good, 'office', 'fuel', seed, mesh_coverage=0.8), 0.95)
@@ -661,5 +661,5 @@ def test_a_sweep_without_failure_cases_says_so_and_one_without_the_recall_column
     assert 'None: every trial is ok and collision-free, and no seed broke down.' in (good / 'table.md').read_text()
     old = tmp_path / 'old'
     add_trial(old, 'office', 'fuel', 0, mesh_coverage=0.8)
-    assert not [p for p in report_cli.write_report(str(old)) if 'breakdown' in p]
+    assert not [p for p in report_cli.write_report(str(old)) if 'failures_' in p]
     assert 'None: every trial is ok and collision-free.' in (old / 'table.md').read_text()

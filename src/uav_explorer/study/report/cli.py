@@ -8,8 +8,8 @@
     DIR/completeness_<world>.png     target and surface completeness vs sim time, the same way
     DIR/recall_<world>.png           target recall at 5 cm vs sim time, every strategy, the same way
                                      (both drawn by :mod:`uav_explorer.study.report.curves`)
-    DIR/breakdown_<world>.png        every seed's target recall at 10 cm, a panel per strategy, the
-                                     failure cases marked (:mod:`uav_explorer.study.report.breakdown`)
+    DIR/failures_<world>.png         every seed's target recall at 10 cm, a panel per strategy, the
+                                     failure cases marked (:mod:`uav_explorer.study.report.failures`)
 
 Conventions: fractions in percent, differences in percentage points (pp); 95 % intervals (Student t
 over seeds for a mean, a percentile bootstrap for a difference of means); a claim holds when its
@@ -20,7 +20,7 @@ import os
 
 from uav_explorer.core.files import write_atomic
 from uav_explorer.evaluation.trial_dir import no_trials
-from uav_explorer.study.report import breakdown, curves
+from uav_explorer.study.report import curves, failures
 from uav_explorer.study.report.claims import claims
 from uav_explorer.study.report.markdown import markdown, over_time_markdown, time_to_markdown
 from uav_explorer.study.report.tables import OVER_TIME_METRICS, TIME_TO, cell_curves, csv_text, ok_trials, table
@@ -57,7 +57,7 @@ def write_report(out_dir, paper_path=None, claim_paths=(), others=(), worlds=Non
     paths = []
     md = (markdown(out_dir, trials, rows, claims(trials, paper), others, other_strategies)
           + '\n'.join(over_time_markdown(trials, metrics=OVER_TIME_METRICS, paper=paper)
-                      + time_to_markdown(trials, paper=paper) + breakdown.markdown(trials, *TIME_TO, paper=paper))
+                      + time_to_markdown(trials, paper=paper) + failures.markdown(trials, *TIME_TO, paper=paper))
           + '\n')
     for name, text in (('table.md', md),
                        ('table.csv', csv_text(rows))):
@@ -69,7 +69,7 @@ def write_report(out_dir, paper_path=None, claim_paths=(), others=(), worlds=Non
         paths += curves.plot_world({s: cell_curves(trials, world, s) for s in strategies}, world, out_dir, strategies)
         paths += curves.plot_recall({s: recall_curves(trials, world, s) for s in strategies}, world, out_dir,
                                     strategies)
-        paths += breakdown.plot(trials, world, out_dir, strategies, *TIME_TO)
+        paths += failures.plot(trials, world, out_dir, strategies, *TIME_TO)
     return paths
 
 

@@ -1,5 +1,5 @@
 """The failure cases of a sweep: which trials failed, touched something, or never got most of the targets,
-as a table (table.md's "Failure cases") and one figure per world (breakdown_<world>.png). ROS-free.
+as a table (table.md's "Failure cases") and one figure per world (failures_<world>.png). ROS-free.
 
 A study's verdict says which planner to use where; these are what it must not hide: the seeds on which
 a planner broke down, and how (its recall curve beside its other seeds', its collisions where they
@@ -17,7 +17,7 @@ from uav_explorer.evaluation.trial_dir import interrupted  # noqa: E402
 from uav_explorer.study.report import curves  # noqa: E402
 from uav_explorer.study.report.trials import layout  # noqa: E402
 
-#: panels per row of a breakdown figure.
+#: panels per row of a failures figure.
 COLUMNS = 4
 
 
@@ -92,7 +92,7 @@ def markdown(trials, metric, level, paper=None):
     judged = any(metric in curves.columns(t['dir']) for t in trials)
     against = (', and every seed that broke down where its strategy\'s other seeds did not: short of %g %% %s '
                'at its end where most of them got there, or %g pp or more under their median end value. '
-               '`breakdown_<world>.png` draws each strategy\'s seeds one by one, these in red, collisions as '
+               '`failures_<world>.png` draws each strategy\'s seeds one by one, these in red, collisions as '
                'crosses' % (level, metric, BELOW_PP)) if judged else ''
     lines = ['', '## Failure cases', '',
              'Every trial that failed or touched something%s. Interrupted trials are not run yet and are not '
@@ -107,7 +107,7 @@ def markdown(trials, metric, level, paper=None):
 
 
 def plot(trials, world, out_dir, strategies, metric, level):
-    """Writes breakdown_<world>.png: a panel per strategy with each ok seed's curve of metric, the
+    """Writes failures_<world>.png: a panel per strategy with each ok seed's curve of metric, the
     breakdowns of :func:`cell_cases` in red and labelled with their seed, collisions as black crosses on
     the curve (the other seeds in grey), how many seeds reach level and the failed seeds in the panel's
     title.
@@ -164,7 +164,7 @@ def plot(trials, world, out_dir, strategies, metric, level):
             ax.set_ylabel('%s [%%]' % metric.replace('_', ' '), fontsize='small')
         fig.suptitle('%s: every seed of every strategy; red: a seed that broke down, x: a collision' % world)
         fig.tight_layout()
-        path = os.path.join(out_dir, 'breakdown_%s.png' % world)
+        path = os.path.join(out_dir, 'failures_%s.png' % world)
         write_png(path, fig)
     finally:
         plt.close(fig)
