@@ -15,6 +15,7 @@ import numpy as np  # noqa: E402
 from uav_explorer.core.files import write_png  # noqa: E402
 from uav_explorer.evaluation.trial_dir import interrupted  # noqa: E402
 from uav_explorer.study.report import curves  # noqa: E402
+from uav_explorer.study.report.claims import with_column  # noqa: E402
 from uav_explorer.study.report.trials import layout  # noqa: E402
 
 #: panels per row of a failures figure.
@@ -43,24 +44,34 @@ def cases(trials, metric, level, paper=None):
     worlds, strategies = layout(trials, paper) if trials else ([], [])
     for w in worlds:
         for s in strategies:
-            cell = sorted((t for t in trials if t['world'] == w and t['strategy'] == s and not interrupted(t)),
-                          key=lambda t: (isinstance(t['seed'], str), t['seed']))
+            cell = cell_of(trials, w, s)
             out += [dict(world=w, strategy=s, seed=t['seed'], what=what, detail=detail)
-                    for t, what, detail in cell_cases(cell, metric, level)]
+                    for t, what, detail in cell_cases(cell, judged(cell, metric, level), metric, level)]
     return out
 
 
-def judged_curves(cell, metric):
-    """[(trial, curve)] of a cell's ok trials whose coverage.csv has the metric's column."""
-    drawn = [(t, curves.load_curve(t['dir'], (metric,))) for t in cell
-             if t.get('status') == 'ok' and metric in curves.columns(t['dir'])]
-    return [(t, c) for t, c in drawn if c is not None]
+def cell_of(trials, world, strategy):
+    """A cell's trials but the interrupted ones (not run yet), by seed."""
+    return sorted((t for t in trials if t['world'] == world and t['strategy'] == strategy and not interrupted(t)),
+                  key=lambda t: (isinstance(t['seed'], str), t['seed']))
 
 
-def cell_cases(cell, metric, level):
-    """[(trial, what, detail)] of one cell's trials (see :func:`cases`), in the cell's order."""
-    drawn = judged_curves(cell, metric)
-    ends = {id(t): (c[1][metric][-1], c[0][-1], curves.time_to(c, metric, level)[1]) for t, c in drawn}
+def judged(cell, metric, level):
+    """[(trial, curve, reached)] of a cell's ok trials whose coverage.csv has the metric's column:
+    their :func:`curves.load_curve` and whether it reaches level."""
+    out = []
+    for t in cell:
+        if t.get('status') == 'ok' and metric in curves.columns(t['dir']):
+            c = curves.load_curve(t['dir'], (metric,))
+            if c is not None:
+                out.append((t, c, curves.time_to(c, metric, level)[1]))
+    return out
+
+
+def cell_cases(cell, drawn, metric, level):
+    """[(trial, what, detail)] of one cell's trials (see :func:`cases`), in the cell's order; drawn is
+    the cell's :func:`judged`."""
+    ends = {id(t): (c[1][metric][-1], c[0][-1], reached) for t, c, reached in drawn}
     reach = sum(r for _, _, r in ends.values())
     median = float(np.median([v for v, _, _ in ends.values()])) if len(ends) >= 3 else None
     found = []
@@ -89,17 +100,17 @@ def markdown(trials, metric, level, paper=None):
     """table.md's section on the failure cases (a line saying there are none, when so). When no trial's
     coverage.csv has the metric's column (records kept before it existed), failures and collisions alone."""
     rows = cases(trials, metric, level, paper)
-    judged = any(metric in curves.columns(t['dir']) for t in trials)
+    has_column = bool(with_column(trials, metric))
     against = (', and every seed that broke down where its strategy\'s other seeds did not: short of %g %% %s '
                'at its end where most of them got there, or %g pp or more under their median end value. '
                '`failures_<world>.png` draws each strategy\'s seeds one by one, these in red, collisions as '
-               'crosses' % (level, metric, BELOW_PP)) if judged else ''
+               'crosses' % (level, metric, BELOW_PP)) if has_column else ''
     lines = ['', '## Failure cases', '',
              'Every trial that failed or touched something%s. Interrupted trials are not run yet and are not '
              'listed.' % against, '']
     if not rows:
         return lines + ['None: every trial is ok and collision-free%s.'
-                        % (', and no seed broke down' if judged else '')]
+                        % (', and no seed broke down' if has_column else '')]
     lines += ['| world | strategy | seed | what | detail |', '|---|---|---|---|---|']
     lines += ['| %s | %s | %s | %s | %s |' % (r['world'], r['strategy'], r['seed'], r['what'], r['detail'])
               for r in rows]
@@ -124,10 +135,11 @@ def plot(trials, world, out_dir, strategies, metric, level):
     """
     panels = []
     for s in strategies:
-        cell = [t for t in trials if t['world'] == world and t['strategy'] == s and not interrupted(t)]
-        drawn = judged_curves(cell, metric)
+        cell = cell_of(trials, world, s)
+        drawn = judged(cell, metric, level)
         if drawn:
-            flagged = {id(t) for t, what, _ in cell_cases(cell, metric, level) if what not in ('failed', 'collision')}
+            flagged = {id(t) for t, what, _ in cell_cases(cell, drawn, metric, level)
+                       if what not in ('failed', 'collision')}
             panels.append((s, drawn, flagged, sorted((t['seed'] for t in cell if t.get('status') != 'ok'), key=str)))
     if not panels:
         return []
@@ -138,10 +150,8 @@ def plot(trials, world, out_dir, strategies, metric, level):
         for ax in axes.flat[len(panels):]:
             ax.set_visible(False)
         for ax, (s, drawn, flagged, failed) in zip(axes.flat, panels):
-            reached = 0
-            for t, (time, values) in drawn:
+            for t, (time, values), _ in drawn:
                 y = values[metric]
-                reached += curves.time_to((time, values), metric, level)[1]
                 ok = id(t) not in flagged
                 ax.plot(time, y, color='0.55' if ok else 'red', linewidth=0.8 if ok else 1.4, alpha=0.6 if ok else 0.9)
                 if not ok:
@@ -151,7 +161,7 @@ def plot(trials, world, out_dir, strategies, metric, level):
                 if hits:
                     ax.plot(hits, np.interp(hits, time, y), 'x', color='black', markersize=6)
             ax.axhline(level, color='0.4', linestyle=':', linewidth=1)
-            title = '%s: %d of %d reach %g %%' % (s, reached, len(drawn), level)
+            title = '%s: %d of %d reach %g %%' % (s, sum(r for _, _, r in drawn), len(drawn), level)
             if failed:
                 title += '\nfailed: seed%s %s' % ('' if len(failed) == 1 else 's', ', '.join(map(str, failed)))
             ax.set_title(title, fontsize='small')
