@@ -663,3 +663,39 @@ def test_a_sweep_without_failure_cases_says_so_and_one_without_the_recall_column
     add_trial(old, 'office', 'fuel', 0, mesh_coverage=0.8)
     assert not [p for p in report_cli.write_report(str(old)) if 'failures_' in p]
     assert 'None: every trial is ok and collision-free.' in (old / 'table.md').read_text()
+
+
+def test_added_seeds_are_judged_with_and_without_and_a_changed_verdict_is_named(tmp_path):
+    study, more = tmp_path / 'new_worlds', tmp_path / 'new_worlds_more_seeds'
+    claims_file = tmp_path / 'claims.yaml'
+    claims_file.write_text('claims:\n  - {text: "frontier above random_walk", world: office, a: frontier, '
+                           'b: random_walk, metric: mesh_coverage}\n'
+                           '  - {text: "frontier above predefined", world: office, a: frontier, '
+                           'b: predefined, metric: mesh_coverage}\n')
+    # Two seeds each: frontier's lead over random_walk is too noisy to hold, over predefined it holds.
+    sweep(study, {('office', 'frontier'): [0.80, 0.86], ('office', 'random_walk'): [0.78, 0.84],
+                  ('office', 'predefined'): [0.50, 0.51]})
+    for seed, (f, r, p) in enumerate([(0.84, 0.80, 0.52), (0.85, 0.79, 0.50), (0.83, 0.80, 0.51),
+                                      (0.86, 0.80, 0.49)], start=2):
+        add_trial(more, 'office', 'frontier', seed, mesh_coverage=f)
+        add_trial(more, 'office', 'random_walk', seed, mesh_coverage=r)
+        add_trial(more, 'office', 'predefined', seed, mesh_coverage=p)
+    report_cli.main([str(more), '--with', str(study), '--claims', str(claims_file), '--added'])
+    md = (more / 'table.md').read_text()
+    section = md.split("## What new_worlds_more_seeds's trials change")[1].split('\n## ')[0]
+    assert 'on the trials of the other sweeps alone (6 ok) and with the 12 ok trials of new_worlds_more_seeds' \
+        in section
+    # The paper's three claims are judged too (not testable in the office alone), in both columns.
+    assert '1 of 5 verdicts change: "frontier above random_walk" does not hold → holds.' in section
+    rows = {line.split(' | ')[0].lstrip('| '): line for line in section.splitlines() if line.startswith('| frontier')}
+    assert rows['frontier above random_walk'].startswith('| frontier above random_walk | office | +2.0 pp [-4.0, +8.0] ')
+    assert rows['frontier above random_walk'].endswith(' | does not hold | +3.8 pp [+1.5, +5.8] | 0.00602 | **holds** |')
+    assert rows['frontier above predefined'].endswith(' | holds |')            # unchanged: not in bold
+    # Without --added the report has no such section; --added needs the sweeps it adds to.
+    report_cli.main([str(more), '--with', str(study), '--claims', str(claims_file)])
+    assert 'trials change' not in (more / 'table.md').read_text()
+    with pytest.raises(SystemExit):
+        report_cli.main([str(more), '--added'])
+    with pytest.raises(SystemExit, match='nothing to add'):
+        report_cli.main([str(more), '--with', str(study), '--added', '--worlds', 'office', '--with-strategies',
+                         'view_gain'])

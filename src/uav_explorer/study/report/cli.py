@@ -22,12 +22,13 @@ from uav_explorer.core.files import write_atomic
 from uav_explorer.evaluation.trial_dir import no_trials
 from uav_explorer.study.report import curves, failures
 from uav_explorer.study.report.claims import claims
-from uav_explorer.study.report.markdown import markdown, over_time_markdown, time_to_markdown
+from uav_explorer.study.report.markdown import change_markdown, markdown, over_time_markdown, time_to_markdown
 from uav_explorer.study.report.tables import OVER_TIME_METRICS, TIME_TO, cell_curves, csv_text, ok_trials, table
 from uav_explorer.study.report.trials import PAPER_FILE, layout, load_paper, load_sweeps
 
 
-def write_report(out_dir, paper_path=None, claim_paths=(), others=(), worlds=None, other_strategies=None):
+def write_report(out_dir, paper_path=None, claim_paths=(), others=(), worlds=None, other_strategies=None,
+                 added=False):
     """Writes table.md, table.csv and the figures of a sweep directory, each atomically.
 
     Args:
@@ -39,12 +40,15 @@ def write_report(out_dir, paper_path=None, claim_paths=(), others=(), worlds=Non
             beside out_dir's (read only; the report is written into out_dir, with figures of the
             worlds out_dir has).
         worlds, other_strategies: filters, as :func:`load_sweeps`.
+        added (bool): out_dir's trials are added to the other sweeps' (more seeds of their cells):
+            table.md also judges every claim without them and says which verdicts they change.
 
     Returns:
         list of str: the paths written.
 
     Raises:
-        ValueError: no trials under out_dir, a malformed summary.json or paper file.
+        ValueError: no trials under out_dir, a malformed summary.json or paper file; ``added`` without
+            a trial in the other sweeps.
         OSError: a file cannot be read or written.
     """
     trials = load_sweeps(out_dir, others, worlds, other_strategies)
@@ -55,8 +59,18 @@ def write_report(out_dir, paper_path=None, claim_paths=(), others=(), worlds=Non
     paper = dict(paper, claims=list(paper['claims']) + [c for path in claim_paths for c in load_paper(path)['claims']])
     rows = table(trials, paper)
     paths = []
-    md = (markdown(out_dir, trials, rows, claims(trials, paper), others, other_strategies)
-          + '\n'.join(over_time_markdown(trials, metrics=OVER_TIME_METRICS, paper=paper)
+    judged = claims(trials, paper)
+    change = []
+    if added:
+        before = [t for t in trials if t['sweep'] != out_dir]
+        if not before:
+            raise ValueError('nothing to add %s to: the other sweeps (%s) have no trials%s' % (
+                out_dir, ', '.join(others) or 'none given', '' if worlds is None else ' of ' + ', '.join(worlds)))
+        n_ok = lambda ts: sum(t.get('status') == 'ok' for t in ts)
+        change = change_markdown(os.path.basename(os.path.abspath(out_dir)), claims(before, paper), judged,
+                                 n_ok(before), n_ok(trials) - n_ok(before))
+    md = (markdown(out_dir, trials, rows, judged, others, other_strategies)
+          + '\n'.join(change + over_time_markdown(trials, metrics=OVER_TIME_METRICS, paper=paper)
                       + time_to_markdown(trials, paper=paper) + failures.markdown(trials, *TIME_TO, paper=paper))
           + '\n')
     for name, text in (('table.md', md),
@@ -103,6 +117,9 @@ def parser():
     ap.add_argument('--with-strategies', nargs='+', metavar='STRATEGY',
                     help='of the --with sweeps, only these strategies\' trials: the baselines, beside a '
                     'parameter variant in DIR (sweep --nbv-params) of a strategy they also hold')
+    ap.add_argument('--added', action='store_true',
+                    help='DIR holds more seeds of the --with sweeps\' cells: also judge every claim without '
+                    'DIR\'s trials and say which verdicts they change')
     return ap
 
 
@@ -112,12 +129,15 @@ def main(argv=None):
     args = ap.parse_args(argv)
     if args.with_strategies and not args.others:
         ap.error('--with-strategies filters the --with sweeps: give at least one --with DIR')
+    if args.added and not args.others:
+        ap.error('--added judges DIR\'s trials as added to the --with sweeps\': give at least one --with DIR')
     logging.basicConfig(level=logging.WARNING, format='%(levelname)s %(name)s: %(message)s')
     for folder in [args.dir] + args.others:
         if not os.path.isdir(folder):
             raise SystemExit('report: %s is not a directory' % folder)
     try:
-        paths = write_report(args.dir, args.paper, args.claims, args.others, args.worlds, args.with_strategies)
+        paths = write_report(args.dir, args.paper, args.claims, args.others, args.worlds, args.with_strategies,
+                             args.added)
     except (OSError, ValueError) as e:
         raise SystemExit('report: %s' % e) from None
     for path in paths:

@@ -173,3 +173,30 @@ def time_to_markdown(trials, metric=TIME_TO[0], level=TIME_TO[1], paper=None):
         lines.append('| %s | %s | %d | %d | %s%.0f | %s |' % (r['world'], r['strategy'], r['n'], r['reached'],
                                                              '≥' if r['median_censored'] else '', r['median'], per))
     return lines
+
+
+def change_markdown(name, before, after, n_before, n_added):
+    """The section "What <name>'s trials change": every claim judged on the other sweeps' trials alone
+    (``before``) and with ``name``'s trials added (``after``), both from :func:`claims` over the same
+    claims, side by side, each verdict with the p it rests on (a family's Holm-adjusted p)."""
+    verdicts = {True: 'holds', False: 'does not hold', None: 'not testable'}
+
+    def p_of(c):
+        return c['p_holm'] if c.get('p_holm') is not None else c['p']
+
+    changed = [(b, a) for b, a in zip(before, after) if b['holds'] != a['holds']]
+    lines = ['', "## What %s's trials change" % name, '',
+             'Every claim judged twice: on the trials of the other sweeps alone (%d ok) and with the %d ok '
+             'trials of %s added. p is the one the verdict rests on (for a pre-registered family: after '
+             'Holm–Bonferroni). %d of %d verdicts change%s' % (
+                 n_before, n_added, name, len(changed), len(after),
+                 (': ' + '; '.join('"%s" %s → %s' % (a['claim'], verdicts[b['holds']], verdicts[a['holds']])
+                                   for b, a in changed) + '.') if changed else '.'), '',
+             '| claim | world | effect without (95 % CI) | p without | verdict without | effect with (95 % CI) '
+             '| p with | verdict with |', '|---|---|---|---|---|---|---|---|']
+    for b, a in zip(before, after):
+        lines.append('| %s | %s | %s | %s | %s | %s | %s | %s |' % (
+            a['claim'], a['world'], _measured(b['diff'], b['diff_ci'], b['unit']), _num(p_of(b), '%.3g'),
+            verdicts[b['holds']], _measured(a['diff'], a['diff_ci'], a['unit']), _num(p_of(a), '%.3g'),
+            ('**%s**' if b['holds'] != a['holds'] else '%s') % verdicts[a['holds']]))
+    return lines
