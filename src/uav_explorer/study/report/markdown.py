@@ -8,6 +8,9 @@ from uav_explorer.study.report.claims import with_column
 from uav_explorer.study.report.tables import TABLE_METRICS, TIMES, TIME_TO, over_time, time_to
 
 
+VERDICTS = {True: 'holds', False: 'does not hold', None: 'not testable'}  # a claim's ``holds``, in words
+
+
 def _num(x, fmt='%.1f'):
     return 'n/a' if x is None or (isinstance(x, float) and math.isnan(x)) else fmt % x
 
@@ -106,13 +109,12 @@ def markdown(out_dir, trials, rows, claim_rows, others=(), other_strategies=None
               '| claim | metric | world | a | b | measured Δ (95 % CI) | paper Δ [pp] | paper Δ in CI | p | verdict '
               '| why |',
               '|---|---|---|---|---|---|---|---|---|---|---|']
-    verdicts = {True: 'holds', False: 'does not hold', None: 'not testable'}
     for c in claim_rows:
         measured = _measured(c['diff'], c['diff_ci'], c['unit'])
         in_ci = {True: 'yes', False: 'no', None: 'n/a'}[c['paper_in_ci']]
         lines.append('| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |' % (
             c['claim'], c['metric'], c['world'], c['a'], c['b'], measured, _num(c['paper_diff_pp'], '%g'), in_ci,
-            _num(c['p'], '%.3g'), verdicts[c['holds']], c['why']))
+            _num(c['p'], '%.3g'), VERDICTS[c['holds']], c['why']))
     if not claim_rows:
         lines.append('| (no claims in the paper file) | | | | | | | | | | |')
     for family in dict.fromkeys(c['family'] for c in claim_rows if c.get('family')):
@@ -124,7 +126,7 @@ def markdown(out_dir, trials, rows, claim_rows, others=(), other_strategies=None
                   '| claim | world | effect (95 % CI) | p | p (Holm) | verdict |', '|---|---|---|---|---|---|']
         lines += ['| %s | %s | %s | %s | %s | %s |' % (c['claim'], c['world'], _measured(c['diff'], c['diff_ci'], c['unit']),
                                                     _num(c['p'], '%.3g'), _num(c['p_holm'], '%.3g'),
-                                                    verdicts[c['holds']]) for c in rows_f]
+                                                    VERDICTS[c['holds']]) for c in rows_f]
     several = [c for c in claim_rows if len(c['tests']) > 1]
     if several:
         lines += ['', '## Every comparison of the claims that make several', '',
@@ -179,7 +181,6 @@ def change_markdown(name, before, after, n_before, n_added):
     """The section "What <name>'s trials change": every claim judged on the other sweeps' trials alone
     (``before``) and with ``name``'s trials added (``after``), both from :func:`claims` over the same
     claims, side by side, each verdict with the p it rests on (a family's Holm-adjusted p)."""
-    verdicts = {True: 'holds', False: 'does not hold', None: 'not testable'}
 
     def p_of(c):
         return c['p_holm'] if c.get('p_holm') is not None else c['p']
@@ -190,13 +191,13 @@ def change_markdown(name, before, after, n_before, n_added):
              'trials of %s added. p is the one the verdict rests on (for a pre-registered family: after '
              'Holm–Bonferroni). %d of %d verdicts change%s' % (
                  n_before, n_added, name, len(changed), len(after),
-                 (': ' + '; '.join('"%s" %s → %s' % (a['claim'], verdicts[b['holds']], verdicts[a['holds']])
+                 (': ' + '; '.join('"%s" %s → %s' % (a['claim'], VERDICTS[b['holds']], VERDICTS[a['holds']])
                                    for b, a in changed) + '.') if changed else '.'), '',
              '| claim | world | effect without (95 % CI) | p without | verdict without | effect with (95 % CI) '
              '| p with | verdict with |', '|---|---|---|---|---|---|---|---|']
     for b, a in zip(before, after):
         lines.append('| %s | %s | %s | %s | %s | %s | %s | %s |' % (
             a['claim'], a['world'], _measured(b['diff'], b['diff_ci'], b['unit']), _num(p_of(b), '%.3g'),
-            verdicts[b['holds']], _measured(a['diff'], a['diff_ci'], a['unit']), _num(p_of(a), '%.3g'),
-            ('**%s**' if b['holds'] != a['holds'] else '%s') % verdicts[a['holds']]))
+            VERDICTS[b['holds']], _measured(a['diff'], a['diff_ci'], a['unit']), _num(p_of(a), '%.3g'),
+            ('**%s**' if b['holds'] != a['holds'] else '%s') % VERDICTS[a['holds']]))
     return lines
