@@ -19,7 +19,8 @@ done
 find "$pkg" -maxdepth 1 -xtype l -delete
 for p in "$top"/packages/*/; do
   n=$(basename "$p")
-  if /usr/bin/python3 -c "import $n.msg" 2>/dev/null && [ ! -L "$ws/src/$n" ]; then continue; fi  # the system's
+  # the system's own (a clean environment: a sourced devel space on PYTHONPATH is not the system's)
+  if env -i PATH=/usr/bin:/bin /usr/bin/python3 -c "import $n.msg" 2>/dev/null && [ ! -L "$ws/src/$n" ]; then continue; fi
   link "${p%/}" "$ws/src/$n"
 done
 stamp=$ws/.built
