@@ -699,3 +699,24 @@ def test_added_seeds_are_judged_with_and_without_and_a_changed_verdict_is_named(
     with pytest.raises(SystemExit, match='nothing to add'):
         report_cli.main([str(more), '--with', str(study), '--added', '--worlds', 'office', '--with-strategies',
                          'view_gain'])
+
+
+def test_path_length_and_planning_time_per_cell_with_older_records_marked(tmp_path):
+    for seed, (median, p95, length) in enumerate([(4.0, 9.0, 100.0), (6.0, 11.0, 120.0), (50.0, 90.0, 140.0)]):
+        add_trial(tmp_path, 'office', 'fuel', seed, mesh_coverage=0.8, path_length_m=length,
+                  planning_time_ms={'decisions': 10 * (seed + 1), 'median': median, 'p95': p95})
+    for seed in range(2):                                   # older records: no planning_time_ms
+        add_trial(tmp_path, 'office', 'frontier', seed, mesh_coverage=0.7, path_length_m=600.0 + seed)
+    report_cli.write_report(str(tmp_path))
+    md = (tmp_path / 'table.md').read_text()
+    section = md.split('## Path length and planning time')[1].split('\n## ')[0]
+    assert '| office | fuel | 120.0 ± 49.7 | 3 | 20 | 6.0 | 11.0 |' in section  # medians of the 3 trials
+    assert '| office | frontier | 600.5 ± 6.4 | 0 | — | — | — |' in section
+
+
+def test_a_sweep_without_planning_times_has_path_length_only(tmp_path):
+    add_trial(tmp_path, 'office', 'frontier', 0, mesh_coverage=0.7, path_length_m=600.0)
+    report_cli.write_report(str(tmp_path))
+    section = (tmp_path / 'table.md').read_text().split('## Path length and planning time')[1].split('\n## ')[0]
+    assert '| world | strategy | path length [m] |\n' in section and 'planning time' not in section
+    assert '| office | frontier | 600.0 ± n/a |' in section

@@ -3,9 +3,12 @@ import json
 import math
 import os
 
+import numpy as np
+
 from uav_explorer.study.report.claims import ALPHA
 from uav_explorer.study.report.claims import with_column
 from uav_explorer.study.report.tables import TABLE_METRICS, TIMES, TIME_TO, over_time, time_to
+from uav_explorer.study.report.trials import cell_values, metric_value
 
 
 VERDICTS = {True: 'holds', False: 'does not hold', None: 'not testable'}  # a claim's ``holds``, in words
@@ -101,6 +104,7 @@ def markdown(out_dir, trials, rows, claim_rows, others=(), other_strategies=None
     lines += ['| %s | %s | %d | %d | %s | %s | %s |'
               % (r['world'], r['strategy'], r['n_ok'], r['n_failed'], _num(r['collisions_sum'], '%d'),
                  _num(r['collisions_max'], '%d'), _num(r['rtf'].mean, '%.2f')) for r in rows]
+    lines += effort_markdown(trials, rows)
     lines += ['', '## The claims', '',
               'Δ = mean(a) − mean(b) in percentage points (pp), with a 95 %% percentile-bootstrap CI (for a '
               '"time to" claim: the difference of the lower medians in s; for a gap claim: the difference of '
@@ -174,6 +178,38 @@ def time_to_markdown(trials, metric=TIME_TO[0], level=TIME_TO[1], paper=None):
         per = ', '.join('%s%.0f' % ('' if ok else '≥', t) for _, t, ok in r['times'])
         lines.append('| %s | %s | %d | %d | %s%.0f | %s |' % (r['world'], r['strategy'], r['n'], r['reached'],
                                                              '≥' if r['median_censored'] else '', r['median'], per))
+    return lines
+
+
+def effort_markdown(trials, rows):
+    """table.md's section on what a strategy spends: path length, and (for trials that record it) the
+    planning time per decision, the planner thread's CPU time: a trial's median and p95, and the median
+    of those over the cell's trials. Planning time depends on the machine; its columns say so."""
+    timed = any(isinstance(metric_value(t, 'planning_time_ms.median'), (int, float)) for t in trials)
+    head = '| world | strategy | path length [m] |'
+    rule = '|---|---|---|'
+    if timed:
+        head += ' trials timed | decisions (median) | planning time, median [ms] | planning time, p95 [ms] |'
+        rule += '---|---|---|---|'
+    lines = ['', '## Path length and planning time', '',
+             'Path length: mean ± 95 % CI half-width over the ok trials [m].' + (
+                 ' Planning time: the planner thread\'s CPU time per decision, each trial\'s median and p95 '
+                 '(summary.json\'s planning_time_ms), and here the median of those over the cell\'s ok trials '
+                 'that record it ("—": none do, records older than the column). It depends on the machine '
+                 '(versions.cpu).' if timed else ''), '', head, rule]
+    for r in rows:
+        s = r['path_length_m']
+        line = '| %s | %s | %s |' % (r['world'], r['strategy'],
+                                     '—' if s.n == 0 else '%s ± %s' % (_num(s.mean), _num(s.ci95)))
+        if timed:
+            cols = [cell_values(trials, r['world'], r['strategy'], 'planning_time_ms.' + k)
+                    for k in ('decisions', 'median', 'p95')]
+            if cols[1].size:
+                line += ' %d | %s | %s | %s |' % (cols[1].size, _num(float(np.median(cols[0])), '%.0f'),
+                                                  _num(float(np.median(cols[1]))), _num(float(np.median(cols[2]))))
+            else:
+                line += ' 0 | — | — | — |'
+        lines.append(line)
     return lines
 
 
