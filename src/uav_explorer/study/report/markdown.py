@@ -18,12 +18,15 @@ def _num(x, fmt='%.1f'):
     return 'n/a' if x is None or (isinstance(x, float) and math.isnan(x)) else fmt % x
 
 
+def _mean_ci(s):
+    """A cell's :data:`~uav_explorer.study.report.tables.Stat` as "mean ± CI half-width" ("—": no trial)."""
+    return '—' if s.n == 0 else '%s ± %s' % (_num(s.mean), _num(s.ci95))
+
+
 def _cell(row, metric):
     if row is None:
         return '—'
-    s, paper = row[metric], row['paper'][metric]
-    value = '—' if s.n == 0 else '%s ± %s' % (_num(s.mean), _num(s.ci95))
-    return '%s (paper %s)' % (value, _num(paper))
+    return '%s (paper %s)' % (_mean_ci(row[metric]), _num(row['paper'][metric]))
 
 
 def _measured(diff, ci, unit):
@@ -198,9 +201,7 @@ def effort_markdown(trials, rows):
                  'that record it ("—": none do, records older than the column). It depends on the machine '
                  '(versions.cpu).' if timed else ''), '', head, rule]
     for r in rows:
-        s = r['path_length_m']
-        line = '| %s | %s | %s |' % (r['world'], r['strategy'],
-                                     '—' if s.n == 0 else '%s ± %s' % (_num(s.mean), _num(s.ci95)))
+        line = '| %s | %s | %s |' % (r['world'], r['strategy'], _mean_ci(r['path_length_m']))
         if timed:
             cols = [cell_values(trials, r['world'], r['strategy'], 'planning_time_ms.' + k)
                     for k in ('decisions', 'median', 'p95')]
