@@ -1,9 +1,11 @@
-"""The in-process engine against the ROS graph: 30 s trials of each paper world x registered strategy
-and of the office with view_gain, run both ways on this machine, must write the same trial directory,
+"""The in-process engine against the ROS graph: a 30 s trial of each registered strategy in one of the
+paper worlds (the two taken in turn, so each world meets both kinds of strategy, fixed and random) and
+of the office with view_gain, run both ways on this machine, must write the same trial directory,
 byte for byte (summary.json: every field but the machine's). Any difference is a bug in the engine.
 Each trial directory is also what a user opens: an ok summary without collisions, a coverage curve
 that rises, a map.bt that Debian's octomap tools read, a picture that is not blank, a mesh per
-target; and the same folder again is refused."""
+target; and the same folder again is refused. Every paper world x strategy for 570 s, and the new
+worlds, are bench/equality.py's, run before a change to the engine or the graph is kept."""
 import concurrent.futures
 import csv
 import json
@@ -22,7 +24,7 @@ from uav_explorer.planning import strategies
 pytestmark = pytest.mark.integration  # it runs trials: not in `make unit`
 
 DURATION = 30
-PAIRS = [(w, s) for w in ('single_target', 'multiple_targets') for s in strategies.names()] + [('office', 'view_gain')]
+PAIRS = [(('single_target', 'multiple_targets')[i % 2], s) for i, s in enumerate(strategies.names())] + [('office', 'view_gain')]
 
 
 def trial(out, world, strategy, engine):
