@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The install space on its own: `catkin_make install`, then a 30 s trial with only the install space
 # sourced — no devel space and no checkout on ROS_PACKAGE_PATH or PYTHONPATH — which must find its
-# worlds, URDF and configs through rospkg and write an ok trial. Run by test/run_all.sh after the
+# worlds, URDF and configs through rospkg and write an ok trial. Run by test/run_all.sh beside the
 # rostests; needs `make setup` (the venv, whose python the installed scripts name).
 set -u
 top=$(cd "$(dirname "$0")/.." && pwd)
