@@ -11,7 +11,8 @@ decisions and their median and p95, against the target (median <= --target ms).
     python bench/decisions.py --existing DIR [DIR ...]    # the trials of sweeps already run
 
 A trial already complete in DIR is not run again. With --existing, every summary.json under the given
-folders counts (the median over a cell's trials of each trial's median, and the largest p95).
+folders counts; a cell's figures are table.md's (uav_explorer.study.report.stats.planning_cell: the
+median over its trials of their decision counts and of their medians, and the largest p95).
 """
 import argparse
 import concurrent.futures
@@ -19,7 +20,6 @@ import os
 import subprocess
 import sys
 
-import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(HERE))
@@ -27,6 +27,8 @@ from bench.machine import describe  # noqa: E402
 
 from uav_explorer.evaluation import trial_dir  # noqa: E402
 from uav_explorer.planning import strategies as registry  # noqa: E402 (the built-ins registered)
+from uav_explorer.study.report.stats import planning_cell  # noqa: E402
+from uav_explorer.study.report.trials import planning_timings  # noqa: E402
 
 NEW_WORLDS = ('office', 'warehouse', 'pillar_hall')
 
@@ -79,26 +81,25 @@ def main(argv=None):
         found = [s for s in found if s and s.get('status') == 'ok']
     cells = {}
     for s in found:
-        p = s.get('planning_time_ms') or {}
         if a.engine and s.get('engine', 'ros') != a.engine:
             continue
-        if s.get('world') in a.worlds and s.get('strategy') in strategies and p.get('decisions'):
-            cells.setdefault((s['strategy'], s['world']), []).append(p)
-    print('| strategy | world | trials | decisions | median ms | p95 ms | median <= %g ms |' % a.target)
+        if s.get('world') in a.worlds and s.get('strategy') in strategies:
+            cells.setdefault((s['strategy'], s['world']), []).append(s)
+    print('| strategy | world | trials | decisions (median) | median ms | largest p95 ms | median <= %g ms |'
+          % a.target)
     print('|---|---|---|---|---|---|---|')
     worst = {}
     for strategy in strategies:
         for world in a.worlds:
-            ps = cells.get((strategy, world))
-            if not ps:
+            cell = planning_cell(planning_timings(cells.get((strategy, world), [])))
+            if not cell:
                 print('| %s | %s | 0 | | | | no trial |' % (strategy, world))
                 worst[strategy] = float('inf')
                 continue
-            median = float(np.median([p['median'] for p in ps]))
-            p95 = max(p['p95'] for p in ps)
-            worst[strategy] = max(worst.get(strategy, 0.0), median)
-            print('| %s | %s | %d | %d | %.1f | %.1f | %s |' % (strategy, world, len(ps), sum(p['decisions'] for p in ps),
-                                                           median, p95, 'yes' if median <= a.target else 'NO'))
+            worst[strategy] = max(worst.get(strategy, 0.0), cell['median'])
+            print('| %s | %s | %d | %.0f | %.1f | %.1f | %s |' % (
+                strategy, world, cell['trials'], cell['decisions'], cell['median'], cell['p95'],
+                'yes' if cell['median'] <= a.target else 'NO'))
     held = [s for s in strategies if worst.get(s, float('inf')) <= a.target]
     print('decisions: %d of %d strategies decide in a median <= %g ms in every world (%s)'
           % (len(held), len(strategies), a.target, ', '.join('%s %.1f ms' % (s, worst[s]) for s in strategies)))

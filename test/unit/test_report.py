@@ -707,11 +707,15 @@ def test_path_length_and_planning_time_per_cell_with_older_records_marked(tmp_pa
                   planning_time_ms={'decisions': 10 * (seed + 1), 'median': median, 'p95': p95})
     for seed in range(2):                                   # older records: no planning_time_ms
         add_trial(tmp_path, 'office', 'frontier', seed, mesh_coverage=0.7, path_length_m=600.0 + seed)
+    add_trial(tmp_path, 'office', 'nbvp', 0, mesh_coverage=0.1, path_length_m=0.0,  # never decided
+              planning_time_ms={'decisions': 0, 'median': None, 'p95': None})
     report_cli.write_report(str(tmp_path))
     md = (tmp_path / 'table.md').read_text()
     section = md.split('## Path length and planning time')[1].split('\n## ')[0]
-    assert '| office | fuel | 120.0 ± 49.7 | 3 | 20 | 6.0 | 11.0 |' in section  # medians of the 3 trials
+    # the median of the 3 trials' decisions and medians, and the worst trial's p95
+    assert '| office | fuel | 120.0 ± 49.7 | 3 | 20 | 6.0 | 90.0 |' in section
     assert '| office | frontier | 600.5 ± 6.4 | 0 | — | — | — |' in section
+    assert '| office | nbvp | 0.0 ± n/a | 0 | — | — | — |' in section
 
 
 def test_a_sweep_without_planning_times_has_path_length_only(tmp_path):

@@ -3,12 +3,11 @@ import json
 import math
 import os
 
-import numpy as np
-
 from uav_explorer.study.report.claims import ALPHA
 from uav_explorer.study.report.claims import with_column
+from uav_explorer.study.report.stats import planning_cell
 from uav_explorer.study.report.tables import TABLE_METRICS, TIMES, TIME_TO, over_time, time_to
-from uav_explorer.study.report.trials import cell_values, metric_value
+from uav_explorer.study.report.trials import ok_trials, planning_timings
 
 
 VERDICTS = {True: 'holds', False: 'does not hold', None: 'not testable'}  # a claim's ``holds``, in words
@@ -188,26 +187,26 @@ def effort_markdown(trials, rows):
     """table.md's section on what a strategy spends: path length, and (for trials that record it) the
     planning time per decision, the planner thread's CPU time: a trial's median and p95, and the median
     of those over the cell's trials. Planning time depends on the machine; its columns say so."""
-    timed = any(isinstance(metric_value(t, 'planning_time_ms.median'), (int, float)) for t in trials)
+    timed = bool(planning_timings(trials))
     head = '| world | strategy | path length [m] |'
     rule = '|---|---|---|'
     if timed:
-        head += ' trials timed | decisions (median) | planning time, median [ms] | planning time, p95 [ms] |'
+        head += ' trials timed | decisions (median) | planning time, median [ms] | planning time, largest p95 [ms] |'
         rule += '---|---|---|---|'
     lines = ['', '## Path length and planning time', '',
              'Path length: mean ± 95 % CI half-width over the ok trials [m].' + (
                  ' Planning time: the planner thread\'s CPU time per decision, each trial\'s median and p95 '
-                 '(summary.json\'s planning_time_ms), and here the median of those over the cell\'s ok trials '
-                 'that record it ("—": none do, records older than the column). It depends on the machine '
-                 '(versions.cpu).' if timed else ''), '', head, rule]
+                 '(summary.json\'s planning_time_ms); here, over the cell\'s ok trials that record it, the median '
+                 'of their decision counts and of their medians, and the largest p95 ("—": none do, records '
+                 'older than the column). It depends on the machine (versions.cpu).' if timed else ''),
+             '', head, rule]
     for r in rows:
         line = '| %s | %s | %s |' % (r['world'], r['strategy'], _mean_ci(r['path_length_m']))
         if timed:
-            cols = [cell_values(trials, r['world'], r['strategy'], 'planning_time_ms.' + k)
-                    for k in ('decisions', 'median', 'p95')]
-            if cols[1].size:
-                line += ' %d | %s | %s | %s |' % (cols[1].size, _num(float(np.median(cols[0])), '%.0f'),
-                                                  _num(float(np.median(cols[1]))), _num(float(np.median(cols[2]))))
+            cell = planning_cell(planning_timings(ok_trials(trials, r['world'], r['strategy'])))
+            if cell:
+                line += ' %d | %s | %s | %s |' % (cell['trials'], _num(cell['decisions'], '%.0f'),
+                                                  _num(cell['median']), _num(cell['p95']))
             else:
                 line += ' 0 | — | — | — |'
         lines.append(line)

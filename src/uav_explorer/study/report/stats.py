@@ -26,6 +26,25 @@ def mean_ci(values, level=0.95):
     return float(x.mean()), float(half)
 
 
+def planning_cell(timings):
+    """One cell's planning time from its trials' ``planning_time_ms`` ({decisions, median, p95} each):
+    the median over the trials of their decision counts and of their medians, and the largest p95, the
+    worst tail any trial of the cell had. table.md and bench/decisions.py both say a cell's planning time
+    this way.
+
+    Args:
+        timings (list of dict): one per trial that records its planning time.
+
+    Returns:
+        dict or None: {trials, decisions, median, p95}; None for no trial.
+    """
+    if not timings:
+        return None
+    return {'trials': len(timings), 'decisions': float(np.median([t['decisions'] for t in timings])),
+            'median': float(np.median([t['median'] for t in timings])),
+            'p95': float(max(t['p95'] for t in timings))}
+
+
 def welch(a, b):
     """Welch's t-test that mean(a) > mean(b) (one-sided, unequal variances).
 

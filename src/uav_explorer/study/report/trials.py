@@ -100,6 +100,14 @@ def metric_value(trial, metric):
     return value
 
 
+def planning_timings(trials):
+    """The ``planning_time_ms`` of each trial that records a decision's time ({decisions, median, p95});
+    older records, and trials without a decision, have none."""
+    return [p for p in (t.get('planning_time_ms') for t in trials)
+            if isinstance(p, dict) and p.get('decisions') and all(
+                isinstance(p.get(k), (int, float)) and math.isfinite(p[k]) for k in ('median', 'p95'))]
+
+
 def cell_values(trials, world, strategy, metric):
     """(n,) values of metric over the ok trials of a cell (percent for fractions), skipping missing."""
     scale = 100.0 if metric in FRACTIONS else 1.0
