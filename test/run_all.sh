@@ -32,11 +32,14 @@ if [ "$mode" != "--rostest-only" ]; then
   add unit "unit tests (pytest test/unit)" .ws/unit_tests.log "run_unit"
 fi
 if [ "$mode" != "--unit-only" ]; then
-  # the longest first, so the slots end close together
+  # the long jobs first, so the slots end close together
   wanted user_workspace && add user_workspace \
     "a user's own catkin workspace (clone, venv, catkin_make, a 30 s trial, run_tests' pytest target)" \
     .ws/user_workspace.log "run_script user_workspace"
-  for t in test/rostest/*.test; do
+  # the rostests by the sum of their time limits, largest first: the long ones do not start last
+  for t in $(for f in test/rostest/*.test; do
+               echo "$(grep -o 'time-limit="[0-9]*' "$f" | grep -o '[0-9]*$' | awk '{s += $1} END {print s + 0}') $f"
+             done | sort -k1,1nr -k2,2 | cut -d' ' -f2); do
     name=$(basename "$t")
     wanted "$name" && add "$name" "rostest $name" ".ws/rostest_${name%.test}.log" "run_rostest $name"
   done
