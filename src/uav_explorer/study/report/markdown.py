@@ -185,8 +185,9 @@ def time_to_markdown(trials, metric=TIME_TO[0], level=TIME_TO[1], paper=None):
 
 def effort_markdown(trials, rows):
     """table.md's section on what a strategy spends: path length, and (for trials that record it) the
-    planning time per decision, the planner thread's CPU time: a trial's median and p95, and the median
-    of those over the cell's trials. Planning time depends on the machine; its columns say so."""
+    planning time per decision, the planner thread's CPU time, over the cell's trials as
+    :func:`~uav_explorer.study.report.stats.planning_cell` says it. Planning time depends on the
+    machine; its columns say so."""
     timed = bool(planning_timings(trials))
     head = '| world | strategy | path length [m] |'
     rule = '|---|---|---|'
