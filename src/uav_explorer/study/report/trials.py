@@ -100,20 +100,23 @@ def metric_value(trial, metric):
     return value
 
 
+def _finite(v):
+    """Whether a summary's value is a finite number (not None, a bool, a string, NaN or inf)."""
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+
 def planning_timings(trials):
     """The ``planning_time_ms`` of each trial that records a decision's time ({decisions, median, p95});
     older records, and trials without a decision, have none."""
     return [p for p in (t.get('planning_time_ms') for t in trials)
-            if isinstance(p, dict) and p.get('decisions') and all(
-                isinstance(p.get(k), (int, float)) and math.isfinite(p[k]) for k in ('median', 'p95'))]
+            if isinstance(p, dict) and p.get('decisions') and _finite(p.get('median')) and _finite(p.get('p95'))]
 
 
 def cell_values(trials, world, strategy, metric):
     """(n,) values of metric over the ok trials of a cell (percent for fractions), skipping missing."""
     scale = 100.0 if metric in FRACTIONS else 1.0
     values = (metric_value(t, metric) for t in ok_trials(trials, world, strategy))
-    return np.array([v * scale for v in values if isinstance(v, (int, float)) and not isinstance(v, bool)
-                     and math.isfinite(v)], dtype=float)
+    return np.array([v * scale for v in values if _finite(v)], dtype=float)
 
 
 def layout(trials, paper=None):
