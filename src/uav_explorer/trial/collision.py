@@ -27,11 +27,15 @@ import tempfile
 import numpy as np
 
 from uav_explorer.core.status import FREE, OCCUPIED, UNKNOWN
+from uav_explorer.evaluation.trial_dir import read_summary
+from uav_explorer.planning.astar import point_to_region
+from uav_explorer.planning.view import inside
 
 #: the settings a summary states that a replay must state alike (cluttered-world and variant ones)
 SETTINGS = ('brake_speed', 'brake_decel', 'brake_sideways', 'surface_reach', 'visit_radius', 'nbv_params')
-#: [s] of the body's positions kept before the contact
+#: [s] of the body's positions kept before the contact, and [ns] between two of them
 HISTORY_S = 3.0
+HISTORY_EVERY_NS = 250_000_000
 #: [s] sim times that count as the same contact (the record rounds them to 1 ms)
 SAME_T = 0.0015
 NAMES = {UNKNOWN: 'Unknown', FREE: 'Free', OCCUPIED: 'Occupied'}
@@ -122,11 +126,6 @@ def region_report(index, status, inflated, origin, res, cells, cell_origin, cell
     return out
 
 
-def _region_index(point, origin, res, shape):
-    idx = np.floor((np.asarray(point, dtype=np.float64) - origin) / res).astype(int)
-    return None if np.any(idx < 0) or np.any(idx >= np.asarray(shape)) else idx
-
-
 def replay(trial_dir, event=1, say=lambda text: None):
     """Flies a recorded trial again up to one of its collisions; returns the report (dict).
 
@@ -158,8 +157,7 @@ def replay(trial_dir, event=1, say=lambda text: None):
         engine = Engine(launch.load(args), say=lambda text: None)
         seen = _watch(engine, event)
         engine.run()
-        with open(os.path.join(work, 'trial', 'summary.json')) as f:
-            again = json.load(f)
+        again = read_summary(os.path.join(work, 'trial')) or {}
     finally:
         shutil.rmtree(work, ignore_errors=True)
     report = dict(seen.get('at') or {}, recorded=recorded, trial=trial_dir)
@@ -188,7 +186,7 @@ def _watch(engine, event):
     """Hooks a built Engine to keep what the planner had at collision number `event`; returns the dict
     the report's contact fields are written into (under 'at')."""
     seen = {'count': 0}
-    history = collections.deque(maxlen=int(HISTORY_S / 0.25) + 1)
+    history = collections.deque(maxlen=int(HISTORY_S * 1e9 / HISTORY_EVERY_NS) + 1)
     plans = []
     cells = {}
     publish_state, on_region_grid, take_plan = engine.publish_state, engine.on_region_grid, engine.follower.take_plan
@@ -196,7 +194,7 @@ def _watch(engine, event):
 
     def state(ns):
         publish_state(ns)
-        if ns % 250_000_000 == 0:
+        if ns % HISTORY_EVERY_NS == 0:
             pos, _, _, _ = engine.sim.state()
             history.append((round(ns * 1e-9, 3), [round(float(v), 3) for v in pos]))
 
@@ -220,8 +218,8 @@ def _watch(engine, event):
         status, _, inflated, origin, res = engine.grids[grid_ns]
         regions = []
         for what, point in (('body', body), ('contact', np.asarray(ev.point, dtype=np.float64))):
-            idx = _region_index(point, origin, res, status.shape)
-            if idx is None:
+            idx = point_to_region(point, origin, res)
+            if not inside(idx, status.shape):
                 continue
             r = region_report(idx, status, inflated, origin, res, cells['state'], cells['lo'], cells['res'])
             r['holds'] = what
