@@ -607,15 +607,15 @@ def test_the_recall_figure_has_every_strategy_with_the_column_and_leaves_older_r
         for seed in (0, 1):
             csv = tmp_path / 'office' / strategy / str(seed) / 'coverage.csv'
             lines = csv.read_text().splitlines()
-            rows = [lines[0] + ',target_recall_5cm'] + ['%s,%s' % (r, '' if i == 0 else '%g' % min(1.0, slope * i * 0.25))
-                                                        for i, r in enumerate(lines[1:])]
+            rows = [lines[0] + ',target_recall_10cm'] + ['%s,%s' % (r, '' if i == 0 else '%g' % min(1.0, slope * i * 0.25))
+                                                         for i, r in enumerate(lines[1:])]
             csv.write_text('\n'.join(rows) + '\n')
     add_trial(tmp_path, 'office', 'frontier', 2, mesh_coverage=0.65)  # kept before the column: left out
     curves_of = {s: report_cli.recall_curves(report_trials.load_trials(str(tmp_path)), 'office', s)
                  for s in ('frontier', 'view_gain')}
     assert [len(curves_of[s]) for s in ('frontier', 'view_gain')] == [2, 2]
     t, c = curves_of['view_gain'][0]
-    assert c['target_recall_5cm'][0] == 0.0 and c['target_recall_5cm'][-1] == pytest.approx(87.75)  # percent
+    assert c['target_recall_10cm'][0] == 0.0 and c['target_recall_10cm'][-1] == pytest.approx(87.75)  # percent
     paths = report_cli.write_report(str(tmp_path))
     assert str(tmp_path / 'recall_office.png') in paths
     assert (tmp_path / 'recall_office.png').read_bytes()[:8] == b'\x89PNG\r\n\x1a\n'

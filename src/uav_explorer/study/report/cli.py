@@ -6,7 +6,7 @@
     DIR/table.csv                    world,strategy,metric,n,mean,ci95,paper - one row per cell and metric
     DIR/curves_<world>.png           mesh coverage vs sim time (the paper's Fig. 6), mean and 95 % CI band
     DIR/completeness_<world>.png     target and surface completeness vs sim time, the same way
-    DIR/recall_<world>.png           target recall at 5 cm vs sim time, every strategy, the same way
+    DIR/recall_<world>.png           target recall at 10 cm vs sim time, every strategy, the same way
                                      (both drawn by :mod:`uav_explorer.study.report.curves`)
     DIR/failures_<world>.png         every seed's target recall at 10 cm, a panel per strategy, the
                                      failure cases marked (:mod:`uav_explorer.study.report.failures`)
