@@ -21,7 +21,7 @@ import os
 from uav_explorer.core.files import write_atomic
 from uav_explorer.evaluation.trial_dir import no_trials
 from uav_explorer.study.report import curves, failures
-from uav_explorer.study.report.claims import claims
+from uav_explorer.study.report.claims import claims, with_column
 from uav_explorer.study.report.markdown import change_markdown, markdown, over_time_markdown, time_to_markdown
 from uav_explorer.study.report.tables import OVER_TIME_METRICS, TIME_TO, cell_curves, csv_text, ok_trials, table
 from uav_explorer.study.report.trials import PAPER_FILE, layout, load_paper, load_sweeps
@@ -82,20 +82,19 @@ def write_report(out_dir, paper_path=None, claim_paths=(), others=(), worlds=Non
     for world in (w for w in worlds if w in own):  # another sweep's worlds have their figures there
         paths += curves.plot_world({s: cell_curves(trials, world, s) for s in strategies}, world, out_dir, strategies)
         paths += curves.plot_recall({s: recall_curves(trials, world, s) for s in strategies}, world, out_dir,
-                                    strategies)
+                                    strategies, *TIME_TO)
         paths += failures.plot(trials, world, out_dir, strategies, *TIME_TO)
     return paths
 
 
-def recall_curves(trials, world, strategy):
-    """The target-recall curves of a cell's ok trials that have the column (records kept before it
-    existed do not)."""
+def recall_curves(trials, world, strategy, metric=TIME_TO[0]):
+    """The target-recall curves (the time-to table's metric) of a cell's ok trials that have the column
+    (records kept before it existed do not)."""
     out = []
-    for t in ok_trials(trials, world, strategy):
-        if curves.RECALL in curves.columns(t['dir']):
-            c = curves.load_curve(t['dir'], (curves.RECALL,))
-            if c is not None:
-                out.append(c)
+    for t in with_column(ok_trials(trials, world, strategy), metric):
+        c = curves.load_curve(t['dir'], (metric,))
+        if c is not None:
+            out.append(c)
     return out
 
 

@@ -110,15 +110,12 @@ def draw_band(ax, grid, cs, metric, strategy, strategies, alpha):
                         alpha=alpha, linewidth=0)
 
 
-#: the recall curve's metric: the Tanks-and-Temples recall of the targets at 10 cm, every few seconds; the
-#: metric of the time-to-90 % table and of the claims, so that the figure's 90 % line is theirs
-RECALL = 'target_recall_10cm'
-
-
-def plot_recall(curves, world, out_dir, strategies, metric=RECALL):
-    """Writes recall_<world>.png: each strategy's target recall at 10 cm vs sim time, mean and 95 % CI
-    band over its seeds, with the 90 % line of the time-to-90 % table. Curves from :func:`load_curve`
-    with ``metrics=(metric,)`` (trials recorded before the column existed have none and are left out).
+def plot_recall(curves, world, out_dir, strategies, metric, level):
+    """Writes recall_<world>.png: each strategy's target recall (metric, e.g. target_recall_10cm) vs sim
+    time, mean and 95 % CI band over its seeds, with a dotted line at level [%]: the report passes the
+    time-to table's metric and level (``tables.TIME_TO``), so that the line is that table's. Curves from
+    :func:`load_curve` with ``metrics=(metric,)`` (trials recorded before the column existed have none
+    and are left out).
 
     Returns:
         list of str: the path written, or empty when no trial of the world has the column.
@@ -135,7 +132,7 @@ def plot_recall(curves, world, out_dir, strategies, metric=RECALL):
             if not cs:
                 continue
             draw_band(ax, grid, cs, metric, s, strategies, alpha=0.18)
-        ax.axhline(90.0, color='0.4', linestyle=':', linewidth=1)
+        ax.axhline(level, color='0.4', linestyle=':', linewidth=1)
         ax.set_xlabel('sim time [s]')
         ax.set_ylabel('target recall at %s [%%]' % metric.rsplit('_', 1)[-1].replace('cm', ' cm'))
         ax.set_xlim(0.0, max(grid[-1], CURVE_STEP))
