@@ -84,6 +84,24 @@ def test_cli_reads_a_trial_directory_and_refuses_bad_input(tmp_path, scorer, cap
     assert 'sectors' in capsys.readouterr().err
 
 
+def test_a_kept_held_out_record_is_broken_down_against_the_world_its_world_file_names(tmp_path, capsys):
+    # A held-out world's summary says world "atrium"; only its world_file says where it is shipped.
+    trial_dir = tmp_path / 'atrium_fuel_0'
+    trial_dir.mkdir()
+    assert octomap.OcTree(RES).writeBinary(str(trial_dir / 'map.bt').encode())
+    (trial_dir / 'summary.json').write_text(json.dumps(
+        {'world': 'atrium', 'world_file': 'config/worlds/held_out/atrium.yaml', 'status': 'ok'}))
+    assert breakdown.main([str(trial_dir), '--json']) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out['world'] == 'held_out/atrium' and out['target_completeness'] == 0.0
+    (trial_dir / 'summary.json').write_text(json.dumps(
+        {'world': 'atlantis', 'world_file': '/gone/atlantis.yaml', 'status': 'ok'}))
+    assert breakdown.main([str(trial_dir)]) == 2
+    err = capsys.readouterr().err
+    assert "world 'atlantis' (world_file '/gone/atlantis.yaml') is neither a file here nor a shipped world" in err
+    assert 'pass --world' in err
+
+
 def test_several_maps_of_one_world_are_drawn_side_by_side_and_of_two_worlds_refused(tmp_path, scorer, capsys):
     pts = duck(scorer)
     for name, keep in (('whole', pts), ('top', pts[pts[:, 2] >= 0.5])):

@@ -161,6 +161,33 @@ def resolve(name_or_path):
                      % ', '.join(world_names()))
 
 
+def of_summary(summary):
+    """The world a trial's summary.json flew, as a name or path ``resolve`` accepts: its ``world_file`` if
+    that file exists here, else the shipped world that file names (a kept record names
+    ``config/worlds/<name>.yaml`` relative to the package, so a held-out world's ``held_out/atrium`` is
+    found although its ``world`` says ``atrium``), else the shipped world named by ``world``.
+
+    Raises:
+        WorldError: none of these is a file here or a shipped world.
+    """
+    path = summary.get('world_file')
+    if isinstance(path, str):
+        if os.path.isabs(path) and os.path.isfile(path):
+            return path
+        head, sep, name = path.replace(os.sep, '/').rpartition('config/worlds/')
+        if sep and name.endswith('.yaml') and name[:-5] in world_names():
+            return name[:-5]
+    name = summary.get('world')
+    if isinstance(name, str):
+        try:
+            resolve(name)
+            return name
+        except WorldError:
+            pass
+    raise WorldError('summary.json', 'world', '%r (world_file %r) is neither a file here nor a shipped world; '
+                     'valid names: %s' % (name, path, ', '.join(world_names())))
+
+
 def load_world(name_or_path):
     """Loads and validates a world file.
 

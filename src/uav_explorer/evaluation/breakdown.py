@@ -23,8 +23,8 @@ import sys
 import numpy as np
 
 from uav_explorer.core.files import write_png
+from uav_explorer.core.world import WorldError, load_world, of_summary
 from uav_explorer.evaluation import scoring, trial_dir
-from uav_explorer.core.world import load_world
 
 
 def bands(values, covered, edges):
@@ -206,7 +206,10 @@ def resolve(path, world_name):
             summary = trial_dir.read_summary(path)
             if not summary or not summary.get('world'):
                 raise ValueError('%s: no readable summary.json naming the world; pass --world' % path)
-            world_name = summary['world']
+            try:
+                world_name = of_summary(summary)
+            except WorldError as e:
+                raise ValueError('%s: world %s; pass --world' % (path, e.reason))
         return bt, world_name
     if not os.path.isfile(path):
         raise ValueError('%s: no such trial directory or map file' % path)

@@ -71,27 +71,12 @@ def read_record(trial_dir, event):
 
 
 def world_of(summary, where):
-    """The world argument a replay flies: the summary's world file if it exists here, else the package's
-    world of that name (a kept record names config/worlds/<name>.yaml relative to the package)."""
-    from uav_explorer.core.world import WorldError, resolve
-    path = summary.get('world_file')
-    if isinstance(path, str):
-        if os.path.isabs(path) and os.path.isfile(path):
-            return path
-        norm = path.replace(os.sep, '/')
-        head, sep, name = norm.rpartition('config/worlds/')
-        if sep and name.endswith('.yaml'):
-            try:
-                resolve(name[:-5])
-                return name[:-5]
-            except WorldError:
-                pass
+    """The world argument a replay flies (core.world.of_summary); BadInput naming ``where`` if none."""
+    from uav_explorer.core.world import WorldError, of_summary
     try:
-        resolve(summary['world'])
-        return summary['world']
-    except WorldError:
-        raise BadInput('%s: world %r (world_file %r) is neither a file here nor a shipped world'
-                       % (where, summary['world'], path))
+        return of_summary(summary)
+    except WorldError as e:
+        raise BadInput('%s: world %s' % (where, e.reason))
 
 
 def replay_args(summary, event, out, where, params_file):
