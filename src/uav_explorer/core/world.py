@@ -161,6 +161,16 @@ def resolve(name_or_path):
                      % ', '.join(world_names()))
 
 
+def shipped_name(path):
+    """The name of the shipped world a world file's path names by its tail ``config/worlds/<name>.yaml``
+    (a kept record's world_file, relative to the package, or a path into any copy of the package), or
+    None when the tail is not that of a shipped world."""
+    head, sep, name = ('/' + os.path.normpath(path).replace(os.sep, '/')).rpartition('/config/worlds/')
+    if sep and name.endswith('.yaml') and name[:-5] in world_names():
+        return name[:-5]
+    return None
+
+
 def of_summary(summary):
     """The world a trial's summary.json flew, as a name or path ``resolve`` accepts: its ``world_file`` if
     that file exists here, else the shipped world that file names (a kept record names
@@ -174,9 +184,9 @@ def of_summary(summary):
     if isinstance(path, str):
         if os.path.isabs(path) and os.path.isfile(path):
             return path
-        head, sep, name = path.replace(os.sep, '/').rpartition('config/worlds/')
-        if sep and name.endswith('.yaml') and name[:-5] in world_names():
-            return name[:-5]
+        name = shipped_name(path)
+        if name is not None:
+            return name
     name = summary.get('world')
     if isinstance(name, str):
         try:

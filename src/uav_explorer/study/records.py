@@ -30,7 +30,7 @@ import sys
 import tempfile
 
 from uav_explorer.evaluation.trial_dir import interrupted, no_trials, read_object, summary_paths, write_atomic
-from uav_explorer.core.world import world_names
+from uav_explorer.core.world import shipped_name
 
 #: [s] default sim-time step of the kept coverage.csv rows; the report's times are multiples of it.
 STEP = 5.0
@@ -90,10 +90,9 @@ def project(text, columns, where='coverage.csv'):
 def portable(summary):
     """The summary with a world file of this package named relative to it (no machine's path)."""
     path = summary.get('world_file')
-    if isinstance(path, str) and os.path.isabs(path):
-        head, sep, name = os.path.normpath(path).rpartition(os.sep + WORLDS_DIR + os.sep)
-        if sep and name.endswith('.yaml') and name[:-5].replace(os.sep, '/') in world_names():
-            summary = dict(summary, world_file=os.path.join(WORLDS_DIR, name))
+    name = shipped_name(path) if isinstance(path, str) and os.path.isabs(path) else None
+    if name is not None:
+        summary = dict(summary, world_file=os.path.join(WORLDS_DIR, os.path.normpath(name + '.yaml')))
     return summary
 
 
