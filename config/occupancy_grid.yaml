@@ -17,6 +17,8 @@ keep_obstacles: true         # a Region once Occupied stays out of the planning 
                              # 0.1 m Cell, was flown into (office, frontier_random, seed 1, t = 292 s)
 surface_reach: 0.0           # [m] 0: only Occupied Cells keep the planner away (the paper's rooms, as
                              # docs/reproduction was recorded); brake:=true loads occupancy_grid_brake.yaml
+known_below: 0.0             # [m] 0: Regions are planned through with Unknown Cells in them (as docs/reproduction
+                             # was recorded); brake:=true loads occupancy_grid_brake.yaml
 clear_range: 10.0            # [m]
 grid_period: 0.25            # [s] a multiple of the sim's sync period
 marker_period: 1.0           # [s]

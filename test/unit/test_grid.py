@@ -315,3 +315,54 @@ def test_status_constants_match_the_message():
     assert (status.UNKNOWN, status.FREE, status.OCCUPIED, status.STATUS_MASK, status.FRONTIER, status.INFLATED) == \
         (RegionGrid.UNKNOWN, RegionGrid.FREE, RegionGrid.OCCUPIED, RegionGrid.STATUS_MASK, RegionGrid.FRONTIER,
          RegionGrid.INFLATED)
+
+
+def test_a_region_over_an_unseen_top_is_planned_through_only_without_known_below():
+    # The held-out worlds' descents in miniature: Region (4, 4, 2), z 1.0-1.5 m, centre 1.25 m, over a
+    # deck whose top (1.2 m) lies in Cells no level scan met. The Region is Free (its upper Cells
+    # seen), no Cell is Occupied, so only the unseen Cells under its centre can keep the body out.
+    def grid(unknown_z, below, occupied_z=()):
+        g = OccupancyGrid((0, 0, 0), (4, 4, 3), known_below=below)
+        s = np.full(g.cells.shape, FREE, np.uint8)
+        for z in unknown_z:
+            s[cell(g, [2.25, 2.25, z])] = UNKNOWN
+        for z in occupied_z:
+            s[cell(g, [0.05, 0.05, z])] = OCCUPIED     # far away: it only keeps no Region Unknown
+        g.set_cell_state(s)
+        assert g.region_status()[4, 4, 2] == FREE
+        return g.passable(radius=0.25, margin=0.15)[4, 4, 2]
+    deck = [1.05, 1.15]                           # the deck's Cells, 1.0-1.2 m: never seen
+    assert grid(deck, below=0.0)                  # today's rule: the body is sent down onto the deck
+    assert not grid(deck, below=0.2)              # the legs reach 0.2 m under the centre: 1.05-1.25 m
+    assert grid([1.45], below=0.2)                # an Unknown Cell above the frame does not count
+    assert grid([0.95], below=0.2)                # nor one under the Region, beyond the legs' reach
+    assert not grid([0.95], below=0.3)            # a longer reach goes into the Region under it
+    assert grid([], below=0.2)                    # seen, the Region is planned through
+    # one Unknown Cell anywhere in the footprint at the legs' height is enough (the car's end)
+    g = OccupancyGrid((0, 0, 0), (4, 4, 3), known_below=0.2)
+    s = np.full(g.cells.shape, FREE, np.uint8)
+    s[cell(g, [2.45, 2.05, 1.15])] = UNKNOWN
+    g.set_cell_state(s)
+    assert not g.passable()[4, 4, 2] and g.passable()[4, 4, 3] and g.passable()[3, 4, 2]
+    assert g.inflated()[4, 4, 2]                 # and the RegionGrid message says so (INFLATED)
+    assert g.body_layers() == (0, 2)
+    for bad in (-0.1, float('nan'), 'low'):
+        with pytest.raises(ValueError, match='known_below'):
+            OccupancyGrid((0, 0, 0), (4, 4, 3), known_below=bad)
+
+
+def test_known_below_matches_a_brute_force_window():
+    rng = np.random.default_rng(3)
+    for below in (0.1, 0.2, 0.35, 0.6):
+        g = OccupancyGrid([0.0, 0.0, 0.0], [3.0, 2.0, 3.0], known_below=below)
+        s = rng.choice([UNKNOWN, FREE], size=g.cells.shape, p=[0.02, 0.98]).astype(np.uint8)
+        g.set_cell_state(s)
+        want = np.zeros(g.regions.shape, bool)
+        zc = g.cells.lo[2] + (np.arange(g.cells.shape[2]) + 0.5) * g.cells.res
+        for i, j, k in np.ndindex(*g.regions.shape):
+            centre = g.regions.lo[2] + (k + 0.5) * g.regions.res
+            # Cells whose z extent overlaps (centre - below, centre)
+            layers = (zc + 0.5 * g.cells.res > centre - below + 1e-9) & (zc - 0.5 * g.cells.res < centre - 1e-9)
+            foot = s[i * 5:(i + 1) * 5, j * 5:(j + 1) * 5][:, :, layers]
+            want[i, j, k] = (foot == UNKNOWN).any()
+        assert np.array_equal(g.unseen_body(), want), below

@@ -73,8 +73,8 @@ def cluttered_settings(get_param, strategy, world=None, brake='auto'):
 
     Each is said only when on, so a summary of the paper's law (the paper's rooms, as docs/reproduction
     was recorded) has none of them: the controller's brake (``brake_speed``, with the ``brake_decel`` its
-    look-ahead assumed and ``brake_sideways`` when set), occupancy_grid's ``surface_reach`` and the
-    strategy's ``visit_radius``.
+    look-ahead assumed and ``brake_sideways`` when set), occupancy_grid's ``surface_reach`` and
+    ``known_below``, and the strategy's ``visit_radius``.
 
     Args:
         get_param: (name, default) -> value, names relative to the trial's namespace
@@ -102,6 +102,9 @@ def cluttered_settings(get_param, strategy, world=None, brake='auto'):
     reach = get('occupancy_grid', 'surface_reach')
     if reach:
         said['surface_reach'] = reach
+    below = get('occupancy_grid', 'known_below')
+    if below:
+        said['known_below'] = below
     visit = get('nbv_planner', '%s/visit_radius' % strategy)
     if visit:
         said['visit_radius'] = visit

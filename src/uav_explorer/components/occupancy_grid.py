@@ -34,6 +34,9 @@ PARAMS = Spec('occupancy_grid', [
     Param('surface_reach', float, '[m] Unknown Cells this near an Occupied one (Chebyshev, whole Cells) count as '
           'occupied in the planning mask; 0: only Occupied Cells (cluttered worlds: occupancy_grid_brake.yaml)',
           non_negative),
+    Param('known_below', float, "[m] a Region is planned through only if no Cell of its footprint from its centre down "
+          "to this far under it is Unknown (the frame and its legs in seen space); 0: off "
+          '(cluttered worlds: occupancy_grid_brake.yaml)', non_negative),
     Param('clear_range', float, '[m] how far a beam without return clears', positive),
     Param('grid_period', float, "[s] sim time between Region grid and coverage messages, a multiple of the sim's "
           'sync period', positive),
@@ -65,7 +68,7 @@ class GridMap:
                 occupied_threshold=P['occupied_threshold'], count_hits=P['counts/hits'],
                 count_misses=P['counts/misses'], region_occupied_min=P['region/occupied_min'],
                 region_free_fraction=P['region/free_fraction'], keep_obstacles=P['keep_obstacles'],
-                surface_reach=int(round(reach)))
+                surface_reach=int(round(reach)), known_below=P['known_below'])
         except TypeError as e:
             raise ValueError('bad parameter: %s' % e)
         except ValueError as e:

@@ -34,6 +34,12 @@ With ``surface_reach`` (cluttered worlds) UNKNOWN Cells within that many Cells (
 OCCUPIED Cell count as OCCUPIED in this mask: a surface seen in part goes on where the scan plane
 has not been yet. Without it a goal 0.47 m from every mapped Cell of a duck on a table was 0.32 m
 from its unseen top, and the frame touched it (office, frontier_random, seed 2, t = 300 s).
+With ``known_below`` (> 0 m) a Region is in this mask only if every Cell the quadrotor's box takes at
+its centre has been seen: the Cells of its footprint from its centre down to ``known_below`` under it
+(the frame and its legs), none of them Unknown. It is the rule of known free space that NBVP and FUEL
+plan by, cut down to the body's own box: a level 2-D scan never meets a horizontal top, so a Region
+over a deck or a gallery floor it has not flown beside is Free (a quarter of its Cells seen) with
+the top inside its unseen lower Cells, and a path that came down into it put the legs on the top.
 """
 import logging
 import math
@@ -79,6 +85,8 @@ class OccupancyGrid:
         keep_obstacles (bool): a Region once OCCUPIED stays out of the planning mask.
         surface_reach (int): UNKNOWN Cells within this many Cells (Chebyshev) of an OCCUPIED Cell
             count as OCCUPIED in the planning mask; 0 (the default): only OCCUPIED Cells count.
+        known_below (float): [m] > 0: a Region is in the planning mask only if no Cell of its
+            footprint from its centre down to this far under it is UNKNOWN; 0 (the default): off.
 
     Raises:
         ValueError: on inconsistent resolutions or parameters.
@@ -93,13 +101,14 @@ class OccupancyGrid:
 
     def __init__(self, lo, hi, cell_res=0.1, region_res=0.5, update='logodds', hit=0.7, miss=0.4,
                  clamp_min=0.12, clamp_max=0.97, occupied_threshold=0.5, count_hits=1, count_misses=1,
-                 region_occupied_min=2, region_free_fraction=0.25, keep_obstacles=False, surface_reach=0):
+                 region_occupied_min=2, region_free_fraction=0.25, keep_obstacles=False, surface_reach=0,
+                 known_below=0.0):
         self._args = dict(lo=lo, hi=hi, cell_res=cell_res, region_res=region_res, update=update, hit=hit,
                           miss=miss, clamp_min=clamp_min, clamp_max=clamp_max,
                           occupied_threshold=occupied_threshold, count_hits=count_hits,
                           count_misses=count_misses, region_occupied_min=region_occupied_min,
                           region_free_fraction=region_free_fraction, keep_obstacles=keep_obstacles,
-                          surface_reach=surface_reach)
+                          surface_reach=surface_reach, known_below=known_below)
         ratio = region_res / cell_res
         self.ratio = int(round(ratio))
         if self.ratio < 1 or abs(ratio - self.ratio) > 1e-6:
@@ -118,6 +127,9 @@ class OccupancyGrid:
             raise ValueError('OccupancyGrid: surface_reach must be a whole number of Cells >= 0, got %r'
                              % (surface_reach,))
         self.surface_reach = int(surface_reach)
+        if not (isinstance(known_below, (int, float)) and math.isfinite(known_below) and known_below >= 0):
+            raise ValueError('OccupancyGrid: known_below must be a finite distance >= 0 m, got %r' % (known_below,))
+        self.known_below = float(known_below)
         self.regions = GridSpec.from_bounds(lo, hi, region_res)
         self.cells = GridSpec(self.regions.lo, cell_res, np.array(self.regions.shape) * self.ratio)
         self.update = update
@@ -380,8 +392,37 @@ class OccupancyGrid:
             near = near | close[tuple(index)]
         if self._ever_occupied is not None:
             near = near | self._ever_occupied.reshape(self.regions.shape)
+        if self.known_below > 0:
+            near = near | self.unseen_body()
         self._passable_key, self._passable = key, near
         return near
+
+    def body_layers(self):
+        """(first, last): the Cell layers, counted from a Region's lowest (negative: in the Regions
+        under it), that the box from its centre down to ``known_below`` under it overlaps."""
+        r = self.ratio
+        centre = 0.5 * r                                    # in Cells from the Region's bottom
+        low = centre - self.known_below / self.cells.res
+        return int(math.floor(low + 1e-9)), int(math.ceil(centre - 1e-9)) - 1
+
+    def unseen_body(self):
+        """(rx, ry, rz) bool: Regions whose footprint holds an UNKNOWN Cell from the centre down to
+        ``known_below`` under it (see the module docstring); all False when it is 0. Layers under
+        the map volume do not count (its floor face keeps the planner away already)."""
+        rx, ry, rz = self.regions.shape
+        if self.known_below <= 0:
+            return np.zeros((rx, ry, rz), dtype=bool)
+        r = self.ratio
+        nx, ny, nz = self.cells.shape
+        unknown = (self._state.reshape(rx, r, ry, r, nz) == UNKNOWN).any(axis=(1, 3))  # (rx, ry, nz)
+        # per Cell layer, Unknown Cells in the footprint up to it: a window is a difference of two
+        counted = np.zeros((rx, ry, nz + 1), dtype=np.int32)
+        np.cumsum(unknown, axis=2, out=counted[:, :, 1:])
+        first, last = self.body_layers()
+        bottom = np.arange(rz) * r
+        lo = np.clip(bottom + first, 0, nz)
+        hi = np.clip(bottom + last + 1, 0, nz)
+        return counted[:, :, hi] - counted[:, :, lo] > 0
 
     def _envelope(self, dist, axis, n_cells, n_regions, w, gap):
         r = self.ratio
@@ -404,7 +445,7 @@ class OccupancyGrid:
     def passable(self, radius=0.25, margin=DEFAULT_MARGIN):
         """The planning mask: FREE Regions (with keep_obstacles: never OCCUPIED) farther than
         radius + margin from every OCCUPIED Cell and from the faces of the map volume (the floor
-        among them).
+        among them), and (with known_below) with the Cells under their centre seen.
 
         Args:
             radius (float): quadrotor radius [m].
@@ -416,7 +457,8 @@ class OccupancyGrid:
         return (self.region_status() == FREE) & ~self._near_occupied(radius, margin)
 
     def inflated(self, radius=0.25, margin=DEFAULT_MARGIN):
-        """np.ndarray: (rx, ry, rz) bool, FREE Regions rejected only by the inflation."""
+        """np.ndarray: (rx, ry, rz) bool, FREE Regions rejected only by the inflation (and
+        known_below)."""
         return (self.region_status() == FREE) & self._near_occupied(radius, margin)
 
     def frontiers(self, method='canny', connectivity=6):

@@ -32,7 +32,7 @@ from uav_explorer.planning.astar import point_to_region
 from uav_explorer.planning.view import inside
 
 #: the settings a summary states that a replay must state alike (cluttered-world and variant ones)
-SETTINGS = ('brake_speed', 'brake_decel', 'brake_sideways', 'surface_reach', 'visit_radius', 'nbv_params')
+SETTINGS = ('brake_speed', 'brake_decel', 'brake_sideways', 'surface_reach', 'known_below', 'visit_radius', 'nbv_params')
 #: [s] of the body's positions kept before the contact, and [ns] between two of them
 HISTORY_S = 3.0
 HISTORY_EVERY_NS = 250_000_000
@@ -139,7 +139,11 @@ def replay(trial_dir, event=1, say=lambda text: None):
         args.pop('master', None)
         say('collision: replaying %s, %s, seed %s to t=%s s (in-process engine)'
             % (args['world'], args['strategy'], args['seed'], args['duration']))
-        engine = Engine(launch.load(args), say=lambda text: None)
+        tree = launch.load(args)
+        # A Region's unseen Cells under the body were planned through before known_below (0 unless the
+        # summary states it): the record flies again as it flew, whatever the overlay says today.
+        tree.values[tree.ns + 'occupancy_grid/known_below'] = float(summary.get('known_below', 0.0))
+        engine = Engine(tree, say=lambda text: None)
         seen = _watch(engine, event)
         engine.run()
         again = read_summary(os.path.join(work, 'trial')) or {}
