@@ -388,7 +388,7 @@ def test_every_record_folder_has_a_study_page_that_the_index_lists():
 @pytest.mark.parametrize('name', record_folders())
 def test_a_study_page_says_its_status_and_copies_its_tables_from_the_reports(name):
     text = read(os.path.join(ROOT, 'docs', name, 'STUDY.md'))
-    assert re.search(r'\*\*Status: (current|superseded|a check|the records are current)', text), name
+    assert re.search(r'\*\*Status: (current|superseded|a check|the records are current|running)', text), name
     reports = set()
     for path in glob.glob(os.path.join(ROOT, 'docs', '*', 'table.md')):
         reports |= set(read(path).splitlines())

@@ -28,7 +28,7 @@ def test_the_paper_law_says_nothing_so_its_summaries_keep_their_keys():
 def test_brake_true_names_every_setting_it_changed_with_its_value():
     said = cluttered_settings(server(brake=True), 'frontier_random')
     assert said == {'brake_speed': 0.8, 'brake_decel': 2.0, 'brake_sideways': 0.1, 'surface_reach': 0.2,
-                    'visit_radius': 0.3}
+                    'known_below': 0.2, 'visit_radius': 0.3}
 
 
 def test_a_strategy_without_visit_radius_is_not_said_to_have_one():
@@ -64,7 +64,7 @@ def test_a_cluttered_world_flies_with_its_settings_without_a_flag_and_the_paper_
     for name in ('office', 'warehouse', 'pillar_hall', 'pillars_and_boxes'):
         said = cluttered_settings(nobody_set, 'frontier', load_world(name), 'auto')
         assert said == {'brake_speed': 0.8, 'brake_decel': 2.0, 'brake_sideways': 0.1, 'surface_reach': 0.2,
-                        'visit_radius': 0.3}, name
+                        'known_below': 0.2, 'visit_radius': 0.3}, name
     for name in ('single_target', 'multiple_targets'):
         assert cluttered_settings(nobody_set, 'frontier', load_world(name), 'auto') == {}, name
 
@@ -90,5 +90,7 @@ def test_the_components_read_the_overlay_only_in_a_cluttered_world():
     assert config.read(controller.PARAMS, world=office)['brake_speed'] == 0.8
     assert config.read(controller.PARAMS, world=room)['brake_speed'] == 0.0
     assert config.read(occupancy_grid.PARAMS, world=office, brake='false')['surface_reach'] == 0.0
+    assert config.read(occupancy_grid.PARAMS, world=office)['known_below'] == 0.2
+    assert config.read(occupancy_grid.PARAMS, world=room)['known_below'] == 0.0
     with pytest.raises(ValueError, match='~brake: must be auto, true or false'):
         config.read(controller.PARAMS, world=office, brake='sometimes')
