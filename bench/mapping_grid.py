@@ -112,6 +112,21 @@ def main():
         t['nb6'].append(timed(frontier.frontiers, status, 'neighbour', 6)[1])
         t['nb26'].append(timed(frontier.frontiers, status, 'neighbour', 26)[1])
 
+    # The cluttered worlds' planning mask (known_below 0.2 m) against the plain one, on every 10th map.
+    below = OccupancyGrid(*BOUNDS, cell_res=0.1, region_res=0.5, known_below=0.2)
+    plain, guarded, dropped = [], [], []
+    replay = OccupancyGrid(*BOUNDS, cell_res=0.1, region_res=0.5)
+    for i, (o, hits, clear) in enumerate(scans):
+        replay.integrate(o, hits, clear)
+        if i % 10 == 9:
+            below.set_cell_state(replay.cell_state())
+            replay.set_cell_state(replay.cell_state())   # both masks start from an empty cache alike
+            mask, ms = timed(replay.passable)
+            plain.append(ms)
+            kept, ms = timed(below.passable)
+            guarded.append(ms)
+            dropped.append(1.0 - kept.sum() / max(mask.sum(), 1))
+
     # Dedupe by scratch slots against np.unique, on the raw entries of every 10th scan at 0.1 m.
     dd, un, k = [], [], []
     for o, hits, clear in scans[::10]:
@@ -142,6 +157,9 @@ def main():
                                    np.median(t['recount']) / max(np.median(t['status']), 1e-9), regions))
     print('passable (radius 0.25 m + margin 0.1 m, exact box distance): %s (target well under 10 ms) [%s]'
           % (stats(t['passable']), regions))
+    print('passable with known_below 0.2 m (cluttered worlds): %s against %s without it (%.2fx), every 10th map; '
+          'it leaves out %.0f %% of the passable Regions (median) [%s]'
+          % (stats(guarded), stats(plain), np.median(guarded) / np.median(plain), 100 * np.median(dropped), regions))
     print('frontiers canny (3x upsampled, per z-slice + z-neighbours): %s [%s]' % (stats(t['canny']), regions))
     print('frontiers neighbour 6: %s; neighbour 26: %s; canny / neighbour-6 %.0fx [%s]'
           % (stats(t['nb6']), stats(t['nb26']), np.median(t['canny']) / np.median(t['nb6']), regions))
