@@ -80,6 +80,21 @@ def test_a_record_the_replay_does_not_meet_is_said_not_reproduced_with_what_it_m
     assert 'not reproduced: the replay met slab at t=%.3f s, the record slab at t=2.500 s' % t in out
 
 
+@pytest.mark.integration
+def test_the_replay_flies_the_known_below_its_summary_states_whatever_the_overlay_says(record, tmp_path, capsys):
+    # The slab room is not cluttered, so its overlay has no known_below; a summary that states one (as a
+    # cluttered world's trial does since the setting came in) is flown with it, and one that states none
+    # (the held-out records, flown before it) without it.
+    s = json.load(open(record / 'summary.json'))
+    assert 'known_below' not in s
+    s['known_below'] = 0.2
+    (tmp_path / 'summary.json').write_text(json.dumps(s))
+    assert collision.main([str(tmp_path), '--json']) == 0     # the take-off climb meets the slab either way
+    report = json.loads(capsys.readouterr().out)
+    assert report['reproduced'] and report['settings'] == {}
+    # the kept record replays without it (the fixture's own test), so the setting was the summary's
+
+
 #: a summary as a trial writes it, cut to what a replay reads
 SUMMARY = {'world': 'single_target', 'world_file': 'config/worlds/single_target.yaml', 'strategy': 'random_walk',
            'seed': 0, 'collisions': 1, 'collision_events': [{'t': 1.255, 'other': 'wall_x0', 'position': [0, 1, 1]}]}

@@ -7,7 +7,8 @@ body and round the contact, with each Region's Cells layer by layer (Free, Occup
 A trial is a deterministic schedule (lock-step), so the same world, strategy, seed and settings fly the
 same path again on the same kind of CPU (docs/design.md, "Same results"). The settings come from the
 trial's summary.json: its world, strategy and seed, its cluttered-world settings (brake on when it
-names ``brake_speed``) and its ``nbv_params``. The replay runs to a second after the contact, into a
+names ``brake_speed``), its ``known_below`` (0 when it names none: a record flown before the setting)
+and its ``nbv_params``. The replay runs to a second after the contact, into a
 folder of its own (the trial's folder is only read), and is checked against the record: it must meet
 the same object at the same sim time, with the settings the summary states. If it does not (another
 CPU kind, another commit), it says so and what it met instead, and exits 1.
