@@ -321,13 +321,11 @@ def test_a_region_over_an_unseen_top_is_planned_through_only_without_known_below
     # The held-out worlds' descents in miniature: Region (4, 4, 2), z 1.0-1.5 m, centre 1.25 m, over a
     # deck whose top (1.2 m) lies in Cells no level scan met. The Region is Free (its upper Cells
     # seen), no Cell is Occupied, so only the unseen Cells under its centre can keep the body out.
-    def grid(unknown_z, below, occupied_z=()):
+    def grid(unknown_z, below):
         g = OccupancyGrid((0, 0, 0), (4, 4, 3), known_below=below)
         s = np.full(g.cells.shape, FREE, np.uint8)
         for z in unknown_z:
             s[cell(g, [2.25, 2.25, z])] = UNKNOWN
-        for z in occupied_z:
-            s[cell(g, [0.05, 0.05, z])] = OCCUPIED     # far away: it only keeps no Region Unknown
         g.set_cell_state(s)
         assert g.region_status()[4, 4, 2] == FREE
         return g.passable(radius=0.25, margin=0.15)[4, 4, 2]

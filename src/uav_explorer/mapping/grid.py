@@ -413,7 +413,7 @@ class OccupancyGrid:
         if self.known_below <= 0:
             return np.zeros((rx, ry, rz), dtype=bool)
         r = self.ratio
-        nx, ny, nz = self.cells.shape
+        nz = self.cells.shape[2]
         unknown = (self._state.reshape(rx, r, ry, r, nz) == UNKNOWN).any(axis=(1, 3))  # (rx, ry, nz)
         # per Cell layer, Unknown Cells in the footprint up to it: a window is a difference of two
         counted = np.zeros((rx, ry, nz + 1), dtype=np.int32)
